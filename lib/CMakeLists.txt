@@ -1,0 +1,43 @@
+# The codec: meshes, frames and bytes; never glTF.
+#
+#   morphpack_decoder  the decoder and its C API; depends on nothing but the C++ standard
+#                      library, so an engine can link it alone.
+#   morphpack_encoder  PCA, decimation, rate control (Eigen); links the decoder's shared
+#                      parts so both sides run the very same decimation replay.
+#   morphpack_io       OBJ/OFF frame sequences.
+#   morphpack_metrics  KG error, maximum error, RMS surface distance (CGAL).
+
+add_library(morphpack_decoder STATIC
+  src/common/range_coder.cpp
+  src/common/crc32.cpp
+  src/common/bitstream.cpp
+  src/common/topology.cpp
+  src/common/coefficient_coder.cpp
+  src/common/basis_coder.cpp
+  src/decoder/decoder.cpp
+)
+target_include_directories(morphpack_decoder PUBLIC include PRIVATE src)
+target_compile_options(morphpack_decoder PRIVATE ${MORPHPACK_WARNINGS})
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(morphpack_encoder STATIC
+  src/encoder/pca.cpp
+  src/encoder/decimation.cpp
+  src/encoder/encoder.cpp
+)
+target_include_directories(morphpack_encoder PUBLIC include PRIVATE src)
+target_link_libraries(morphpack_encoder PUBLIC morphpack_decoder PRIVATE Eigen3::Eigen)
+target_compile_options(morphpack_encoder PRIVATE ${MORPHPACK_WARNINGS})
+
+add_library(morphpack_io STATIC src/io/frame_sequence.cpp)
+target_include_directories(morphpack_io PUBLIC include PRIVATE src)
+target_compile_options(morphpack_io PRIVATE ${MORPHPACK_WARNINGS})
+
+find_package(CGAL QUIET)
+add_library(morphpack_metrics STATIC src/metrics/metrics.cpp src/metrics/surface_distance.cpp)
+target_include_directories(morphpack_metrics PUBLIC include PRIVATE src)
+target_compile_options(morphpack_metrics PRIVATE ${MORPHPACK_WARNINGS})
+if(CGAL_FOUND)
+  target_link_libraries(morphpack_metrics PRIVATE CGAL::CGAL)
+  target_compile_definitions(morphpack_metrics PRIVATE MORPHPACK_HAVE_CGAL=1)
+endif()

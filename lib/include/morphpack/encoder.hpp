@@ -1,0 +1,93 @@
+// morphpack encoder: the C++ API (spec/README.md; the paper's sections 3 and 4).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "morphpack/types.hpp"
+
+namespace morphpack {
+
+// What the caller controls. Exactly one rate-control mode applies.
+struct EncoderOptions {
+  enum class RateControl {
+    kTargetKG,        // smallest stream with KG error <= target_kg
+    kMaxError,        // smallest stream with max vertex error <= max_error * bbox diagonal
+    kFixed,           // basis_count and step as given
+  };
+  RateControl rate_control = RateControl::kTargetKG;
+  double target_kg = 0.1428;
+  double max_error = 0.0;   // relative to the bounding-box diagonal of all frames
+  uint32_t basis_count = 0; // kFixed: K
+  double step = 0.0;        // kFixed: coefficient quantization step, in position units
+                            // (0 = derived from the bounding box: diagonal / 2^12)
+
+  // Decimation levels: -1 lets the encoder choose the count with the smallest stream;
+  // 0 disables simplification (parallelogram prediction over the whole mesh, as Coddyac);
+  // N > 0 asks for at most N levels.
+  int max_levels = -1;
+
+  // Encoder-side decimation parameters (paper section 4).
+  double queue_fraction = 0.8;    // only the best-predicted part of the queue is removed
+  double min_angle = 0.05;        // radians: smallest corner angle of a new triangle
+  uint32_t max_basis = 0;         // 0 = automatic upper bound of the search
+
+  // Progress callback, called with a fraction in [0, 1] and a phase name; may be empty.
+  void (*progress)(double fraction, const char* phase, void* user) = nullptr;
+  void* progress_user = nullptr;
+};
+
+enum class SectionKind : uint8_t {
+  kHeader = 1,
+  kBasis = 2,
+  kGrouping = 3,
+  kCoarse = 4,
+  kLevel = 5,
+};
+
+struct EncodedSection {
+  SectionKind kind;
+  uint32_t level = 0;  // kLevel: the decimation step it refines (n..1)
+  std::vector<uint8_t> bytes;
+};
+
+struct EncodeStats {
+  uint32_t basis_count = 0;
+  uint32_t level_count = 0;
+  double step = 0.0;
+  double kg_error = 0.0;        // consensus KG (DESIGN-NOTES 4) of the decoded result
+  double max_error = 0.0;       // max vertex error / bbox diagonal
+  double bbox_diagonal = 0.0;
+  std::vector<uint32_t> level_vertex_counts;  // vertices removed at level 1..n
+  uint32_t coarse_vertex_count = 0;
+  // Bytes per part, and the empirical (order-0) entropy of the same residual symbols.
+  size_t header_bytes = 0, basis_bytes = 0, grouping_bytes = 0, coarse_bytes = 0;
+  std::vector<size_t> level_bytes;  // index i: level i+1
+  double residual_entropy_bits = 0.0;  // order-0 entropy * count, coarse + levels
+  double residual_coded_bits = 0.0;    // what the range coder spent on them
+  size_t total_bytes() const;
+  double encode_seconds = 0.0;
+};
+
+struct EncodeResult {
+  std::vector<EncodedSection> sections;  // in stream order: header, basis, grouping, coarse,
+                                         // level n, ..., level 1
+  EncodeStats stats;
+};
+
+// Encodes a dynamic mesh. Fails with a message on unusable input (no frames, NaN, index out
+// of range) or options.
+Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResult* result);
+
+// The standalone container (spec A.10): triangles and all sections in one buffer.
+std::vector<uint8_t> PackContainer(const DynamicMesh& mesh, const EncodeResult& result);
+
+// Decodes a container (or, given the sections and triangles, a stream) back into a dynamic
+// mesh; levels < 0 decodes all. Convenience over the C API.
+Status DecodeContainer(const std::vector<uint8_t>& bytes, DynamicMesh* out, int levels = -1);
+Status DecodeSections(const std::vector<EncodedSection>& sections,
+                      const std::vector<uint32_t>& triangles, uint32_t vertex_count,
+                      DynamicMesh* out, int levels = -1);
+
+}  // namespace morphpack

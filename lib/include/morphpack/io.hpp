@@ -1,0 +1,40 @@
+// Frame-sequence input and output: a folder or list of OBJ / OFF files, one per frame.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "morphpack/types.hpp"
+
+namespace morphpack {
+
+// Sorts file names in natural order: "2.obj" before "10.obj", digits compared as numbers.
+void NaturalSort(std::vector<std::string>* paths);
+bool NaturalLess(const std::string& a, const std::string& b);
+
+// Reads one OBJ or OFF file (by extension, case-insensitive). Polygons are split into a fan
+// of triangles; faces with fewer than 3 vertices, indices out of range, NaN or infinite
+// coordinates are errors naming the file and line.
+Status ReadMeshFile(const std::string& path, std::vector<float>* positions,
+                    std::vector<uint32_t>* triangles);
+
+// Reads a sequence: `inputs` is either one folder (all .obj/.off files in it, natural
+// order) or a list of files (natural order is applied to the list as given only if
+// sort is true). Every frame must have the same vertex count and the same faces as the
+// first; the error names the first frame that differs and how. frames [begin, end) selects
+// a half-open range of the sorted frames (end = 0 means all).
+Status ReadFrameSequence(const std::vector<std::string>& inputs, DynamicMesh* mesh,
+                         uint32_t begin = 0, uint32_t end = 0, bool sort = true);
+
+// Writes frame f as OBJ (or OFF, by extension).
+Status WriteMeshFile(const std::string& path, const DynamicMesh& mesh, uint32_t frame);
+// Writes every frame into a folder as prefix0000.obj ... (created if missing).
+Status WriteFrameSequence(const std::string& folder, const DynamicMesh& mesh,
+                          const std::string& prefix = "frame", const std::string& ext = ".obj");
+
+// A generated sequence for samples and tests (no external data): a closed surface, a sheet
+// with a boundary, several components, a non-manifold spot.
+enum class SampleShape { kBlob, kSheet, kComponents, kNonManifold };
+DynamicMesh MakeSampleSequence(SampleShape shape, uint32_t resolution, uint32_t frames);
+
+}  // namespace morphpack

@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where the shared test data lives (../shared/data beside the checkout). Tests that need it
+# print a skip message naming this path when it is absent.
+get_filename_component(MORPHPACK_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+function(morphpack_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    MORPHPACK_SHARED_DATA="${MORPHPACK_SHARED_DATA}"
+    MORPHPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(${name} PRIVATE ${MORPHPACK_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# Codec (lib/src/common, lib/src/decoder, lib/src/encoder)
+morphpack_test(test_codec test_range_coder.cpp test_topology.cpp test_codec_roundtrip.cpp
+               test_decoder_robustness.cpp)
+target_link_libraries(test_codec PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
+target_include_directories(test_codec PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+
+# Frame-sequence I/O and metrics (lib/src/io, lib/src/metrics)
+morphpack_test(test_io_metrics test_io.cpp test_metrics.cpp)
+target_link_libraries(test_io_metrics PRIVATE morphpack_io morphpack_metrics)
