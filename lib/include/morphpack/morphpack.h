@@ -74,6 +74,9 @@ mpk_result mpk_decoder_add_section(mpk_decoder* decoder, const void* data, size_
 /* The detail of the last error of this decoder ("GROUPING: level 3 removes no vertex"), or "". */
 const char* mpk_decoder_last_message(const mpk_decoder* decoder);
 
+/* The header fields of this decoder's stream. */
+mpk_result mpk_decoder_get_info(const mpk_decoder* decoder, mpk_info* info);
+
 /* How many sections have been added so far (HEADER counts as one). */
 uint32_t mpk_decoder_sections_done(const mpk_decoder* decoder);
 

@@ -1,0 +1,150 @@
+// codec_bench: the codec on frame sequences, printing bpfv with its breakdown, errors,
+// timings and peak memory (issue 2's table). Not a test: it prints figures.
+//
+//   codec_bench [--kg E]... [--frames A:B] [--levels N] [--fixed K:STEP] [--json] SEQUENCE_DIR...
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "morphpack/encoder.hpp"
+#include "morphpack/io.hpp"
+#include "morphpack/metrics.hpp"
+#include "morphpack/morphpack.h"
+
+using namespace morphpack;
+
+namespace {
+
+double PeakRssMiB() {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return double(ru.ru_maxrss) / 1024.0;
+}
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+int Usage() {
+  std::fprintf(stderr,
+               "usage: codec_bench [--kg E]... [--max-error D] [--frames A:B] [--levels N] [--fixed K:STEP]\n"
+               "                   [--surface] SEQUENCE_DIR...\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<double> kgs;
+  std::vector<std::string> inputs;
+  uint32_t begin = 0, end = 0;
+  int levels = -1;
+  uint32_t fixed_k = 0;
+  double fixed_step = 0, max_error = 0;
+  bool surface = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--kg" && i + 1 < argc) {
+      kgs.push_back(std::atof(argv[++i]));
+    } else if (a == "--max-error" && i + 1 < argc) {
+      max_error = std::atof(argv[++i]);
+    } else if (a == "--frames" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%u:%u", &begin, &end) != 2) return Usage();
+    } else if (a == "--levels" && i + 1 < argc) {
+      levels = std::atoi(argv[++i]);
+    } else if (a == "--fixed" && i + 1 < argc) {
+      if (std::sscanf(argv[++i], "%u:%lf", &fixed_k, &fixed_step) != 2) return Usage();
+    } else if (a == "--surface") {
+      surface = true;
+    } else if (!a.empty() && a[0] == '-') {
+      return Usage();
+    } else {
+      inputs.push_back(a);
+    }
+  }
+  if (inputs.empty()) return Usage();
+  if (kgs.empty() && max_error == 0 && fixed_k == 0) kgs.push_back(0.1428);
+  std::printf("%-16s %6s %5s %4s %3s %3s %8s | %7s %7s %7s %7s %7s %s | %7s %9s %8s %7s %7s %7s %6s %6s\n", "sequence",
+              "V", "F", "K", "n", "lv", "step", "bpfv", "basis", "group", "coarse", "levels", "(each level, coarse->fine)",
+              "+conn", "KG", "maxerr", "rms", "enc_s", "dec_s", "MiB", "H/bits");
+  for (const std::string& dir : inputs) {
+    DynamicMesh mesh;
+    double t0 = Now();
+    Status st = ReadFrameSequence({dir}, &mesh, begin, end);
+    if (!st.ok()) {
+      std::fprintf(stderr, "codec_bench: %s\n", st.message.c_str());
+      return 1;
+    }
+    double t_read = Now() - t0;
+    std::string name = dir;
+    while (!name.empty() && name.back() == '/') name.pop_back();
+    name = name.substr(name.find_last_of('/') + 1);
+    long conn = DracoConnectivityBytes(mesh.triangles, mesh.vertex_count);
+    std::vector<EncoderOptions> runs;
+    for (double kg : kgs) {
+      EncoderOptions o;
+      o.target_kg = kg;
+      o.max_levels = levels;
+      runs.push_back(o);
+    }
+    if (max_error > 0) {
+      EncoderOptions o;
+      o.rate_control = EncoderOptions::RateControl::kMaxError;
+      o.max_error = max_error;
+      o.max_levels = levels;
+      runs.push_back(o);
+    }
+    if (fixed_k) {
+      EncoderOptions o;
+      o.rate_control = EncoderOptions::RateControl::kFixed;
+      o.basis_count = fixed_k;
+      o.step = fixed_step;
+      o.max_levels = levels;
+      runs.push_back(o);
+    }
+    for (const EncoderOptions& o : runs) {
+      EncodeResult res;
+      st = Encode(mesh, o, &res);
+      if (!st.ok()) {
+        std::fprintf(stderr, "codec_bench: %s: %s\n", name.c_str(), st.message.c_str());
+        return 1;
+      }
+      double t1 = Now();
+      DynamicMesh decoded;
+      st = DecodeSections(res.sections, mesh.triangles, mesh.vertex_count, &decoded);
+      double t_dec = Now() - t1;
+      if (!st.ok()) {
+        std::fprintf(stderr, "codec_bench: %s: decode: %s\n", name.c_str(), st.message.c_str());
+        return 1;
+      }
+      ErrorReport er;
+      CompareSequences(mesh, decoded, &er, surface);
+      const EncodeStats& s = res.stats;
+      const double fv = double(mesh.frame_count) * mesh.vertex_count;
+      auto bp = [&](size_t bytes) { return 8.0 * double(bytes) / fv; };
+      size_t level_total = 0;
+      std::string each;
+      for (size_t i = s.level_bytes.size(); i-- > 0;) {
+        level_total += s.level_bytes[i];
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%s%.3f", each.empty() ? "" : ",", bp(s.level_bytes[i]));
+        each += buf;
+      }
+      size_t total = s.total_bytes();
+      std::printf("%-16s %6u %5u %4u %3u %3d %8.4g | %7.4f %7.4f %7.4f %7.4f %7.4f %s | %7.4f %9.5f %8.5f %7.4g %7.2f %7.3f %6.1f %6.3f\n",
+                  name.c_str(), mesh.vertex_count, mesh.frame_count, s.basis_count, s.level_count, o.max_levels, s.step,
+                  bp(total), bp(s.basis_bytes), bp(s.grouping_bytes), bp(s.coarse_bytes), bp(level_total),
+                  each.empty() ? "-" : each.c_str(), bp(total + size_t(conn > 0 ? conn : 0)), er.kg_error, er.max_error,
+                  er.rms_surface, s.encode_seconds, t_dec, PeakRssMiB(),
+                  s.residual_entropy_bits > 0 ? s.residual_coded_bits / s.residual_entropy_bits : 0.0);
+      std::fflush(stdout);
+    }
+    (void)t_read;
+  }
+  return 0;
+}

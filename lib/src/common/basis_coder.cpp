@@ -1,0 +1,150 @@
+#include "common/basis_coder.h"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "common/bitstream.h"
+#include "common/range_coder.h"
+#include "morphpack/morphpack.h"
+
+namespace morphpack {
+
+namespace {
+
+int64_t Predict(const int32_t* axis, uint32_t f, uint8_t order) {
+  if (order == 0 || f == 0) return 0;
+  if (order == 1 || f == 1) return axis[f - 1];
+  return 2 * int64_t(axis[f - 1]) - axis[f - 2];
+}
+
+int VectorClass(size_t i) {
+  // The mean, then basis vectors grouped by energy rank.
+  if (i == 0) return 0;
+  size_t k = i - 1;
+  if (k < 2) return 1;
+  if (k < 4) return 2;
+  if (k < 8) return 3;
+  if (k < 16) return 4;
+  if (k < 32) return 5;
+  return 6;
+}
+constexpr int kClasses = 7;
+
+int PreviousClass(int32_t r) {
+  uint32_t a = uint32_t(std::abs(int64_t(r)));
+  return a == 0 ? 0 : (a == 1 ? 1 : (a <= 4 ? 2 : 3));
+}
+
+}  // namespace
+
+uint8_t ChooseBasisOrder(const int32_t* values, uint32_t frame_count) {
+  uint8_t best = 0;
+  double best_cost = 0;
+  for (uint8_t order = 0; order <= 2; ++order) {
+    double cost = 0;
+    for (int a = 0; a < 3; ++a) {
+      const int32_t* axis = values + size_t(a) * frame_count;
+      for (uint32_t f = 0; f < frame_count; ++f) {
+        cost += std::log2(1.0 + std::fabs(double(axis[f] - Predict(axis, f, order))));
+      }
+    }
+    if (order == 0 || cost < best_cost) {
+      best = order;
+      best_cost = cost;
+    }
+  }
+  return best;
+}
+
+std::vector<uint8_t> EncodeBasisPayload(const QuantizedBasis& basis) {
+  ByteWriter w;
+  const size_t vectors = size_t(basis.basis_count) + 1;
+  for (size_t i = 0; i < vectors; ++i) {
+    w.F32(basis.steps[i]);
+    w.U8(basis.orders[i]);
+  }
+  std::vector<uint8_t> coded;
+  RangeEncoder enc(&coded);
+  std::vector<IntegerContext> ctx(size_t(kClasses) * 4);
+  const uint32_t F = basis.frame_count;
+  for (size_t i = 0; i < vectors; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const int32_t* axis = basis.values.data() + (i * 3 + size_t(a)) * F;
+      int32_t previous = 0;
+      for (uint32_t f = 0; f < F; ++f) {
+        int32_t r = int32_t(axis[f] - Predict(axis, f, basis.orders[i]));
+        EncodeInteger(&enc, &ctx[size_t(VectorClass(i)) * 4 + size_t(PreviousClass(previous))], r);
+        previous = r;
+      }
+    }
+  }
+  enc.Finish();
+  w.Append(coded);
+  return std::move(w.bytes);
+}
+
+int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, std::string* message) {
+  const size_t vectors = size_t(basis->basis_count) + 1;
+  const uint32_t F = basis->frame_count;
+  ByteReader in(data, size);
+  // Declared sizes against bytes present (spec A.9): 5 bytes per vector before anything is
+  // allocated for its values.
+  if (in.Remaining() < vectors * 5) {
+    *message = "BASIS: " + std::to_string(size) + " bytes cannot hold the steps of " +
+               std::to_string(vectors) + " vectors";
+    return MPK_ERROR_TRUNCATED;
+  }
+  basis->steps.resize(vectors);
+  basis->orders.resize(vectors);
+  for (size_t i = 0; i < vectors; ++i) {
+    in.F32(&basis->steps[i]);
+    in.U8(&basis->orders[i]);
+    if (!(std::isfinite(basis->steps[i]) && basis->steps[i] > 0.0f) || basis->orders[i] > 2) {
+      *message = "BASIS: vector " + std::to_string(i) + " has an invalid step or predictor order";
+      return MPK_ERROR_CORRUPT;
+    }
+  }
+  basis->values.assign(vectors * 3 * F, 0);
+  RangeDecoder dec(in.Current(), in.Remaining());
+  std::vector<IntegerContext> ctx(size_t(kClasses) * 4);
+  for (size_t i = 0; i < vectors; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      int32_t* axis = basis->values.data() + (i * 3 + size_t(a)) * F;
+      int32_t previous = 0;
+      for (uint32_t f = 0; f < F; ++f) {
+        int32_t r;
+        if (!DecodeInteger(&dec, &ctx[size_t(VectorClass(i)) * 4 + size_t(PreviousClass(previous))], &r)) {
+          *message = "BASIS: range-coded data ends early or is corrupt (vector " + std::to_string(i) + ")";
+          return dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT;
+        }
+        int64_t q = Predict(axis, f, basis->orders[i]) + r;
+        if (q > kMaxBasisQuantized || q < -kMaxBasisQuantized) {
+          *message = "BASIS: quantized value out of range in vector " + std::to_string(i);
+          return MPK_ERROR_CORRUPT;
+        }
+        axis[f] = int32_t(q);
+        previous = r;
+      }
+    }
+  }
+  if (!dec.AtExactEnd()) {
+    *message = dec.Failed() ? "BASIS: range-coded data ends early" : "BASIS: bytes left after the last value";
+    return dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_TRAILING;
+  }
+  return MPK_OK;
+}
+
+void DequantizeBasis(const QuantizedBasis& basis, std::vector<float>* mean, std::vector<float>* vectors) {
+  const size_t n = size_t(basis.frame_count) * 3;
+  mean->resize(n);
+  vectors->resize(n * basis.basis_count);
+  for (size_t j = 0; j < n; ++j) (*mean)[j] = float(double(basis.values[j]) * double(basis.steps[0]));
+  for (size_t k = 0; k < basis.basis_count; ++k) {
+    const double s = basis.steps[k + 1];
+    const int32_t* q = basis.values.data() + (k + 1) * n;
+    float* out = vectors->data() + k * n;
+    for (size_t j = 0; j < n; ++j) out[j] = float(double(q[j]) * s);
+  }
+}
+
+}  // namespace morphpack

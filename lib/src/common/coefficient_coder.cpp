@@ -1,0 +1,93 @@
+#include "common/coefficient_coder.h"
+
+#include <cstdlib>
+
+namespace morphpack {
+
+int BasisBucket(uint32_t k) {
+  // Basis vectors of similar energy share statistics; energy falls roughly geometrically.
+  static const uint32_t kStarts[CoefficientModel::kBuckets] = {0, 1, 2, 3, 4, 5, 6, 8, 10, 14, 20, 30, 45};
+  int b = 0;
+  while (b + 1 < CoefficientModel::kBuckets && k >= kStarts[b + 1]) ++b;
+  return b;
+}
+
+CoefficientModel::CoefficientModel(uint32_t basis_count)
+    : basis_count_(basis_count), contexts_(size_t(3) * kBuckets * 4 * 4) {}
+
+IntegerContext* CoefficientModel::Context(int kind, uint32_t k, int32_t previous,
+                                          const int32_t* const* refs, int ref_count) {
+  // previous: |residual| of coefficient k-1 of the same vertex, 0/1/2+, and 3 for k = 0.
+  int prev = k == 0 ? 3 : (previous == 0 ? 0 : (std::abs(previous) == 1 ? 1 : 2));
+  // neighbourhood: mean |residual| of coefficient k over the reference vertices:
+  // 0 if all zero, then <= 1/2, <= 3/2, more.
+  int nb = 0;
+  if (ref_count > 0) {
+    int64_t sum = 0;
+    for (int i = 0; i < ref_count; ++i) sum += std::abs(int64_t(refs[i][k]));
+    if (sum == 0) {
+      nb = 0;
+    } else if (2 * sum <= ref_count) {
+      nb = 1;
+    } else if (2 * sum <= 3 * int64_t(ref_count)) {
+      nb = 2;
+    } else {
+      nb = 3;
+    }
+  }
+  size_t index = ((size_t(kind) * kBuckets + size_t(BasisBucket(k))) * 4 + size_t(prev)) * 4 + size_t(nb);
+  return &contexts_[index];
+}
+
+void CoefficientModel::Encode(RangeEncoder* enc, int kind, const int32_t* residual,
+                              const int32_t* const* refs, int ref_count) {
+  for (uint32_t k = 0; k < basis_count_; ++k) {
+    IntegerContext* ctx = Context(kind, k, k ? residual[k - 1] : 0, refs, ref_count);
+    EncodeInteger(enc, ctx, residual[k]);
+  }
+}
+
+bool CoefficientModel::Decode(RangeDecoder* dec, int kind, int32_t* residual,
+                              const int32_t* const* refs, int ref_count) {
+  for (uint32_t k = 0; k < basis_count_; ++k) {
+    IntegerContext* ctx = Context(kind, k, k ? residual[k - 1] : 0, refs, ref_count);
+    if (!DecodeInteger(dec, ctx, &residual[k])) return false;
+  }
+  return true;
+}
+
+}  // namespace morphpack
+
+namespace morphpack {
+
+void PredictCoarse(const CoarseStep& step, const int32_t* q, uint32_t K, int64_t* out) {
+  const int32_t* a = step.ref[0] != kNoVertex ? q + size_t(step.ref[0]) * K : nullptr;
+  const int32_t* b = step.ref[1] != kNoVertex ? q + size_t(step.ref[1]) * K : nullptr;
+  const int32_t* c = step.ref[2] != kNoVertex ? q + size_t(step.ref[2]) * K : nullptr;
+  for (uint32_t k = 0; k < K; ++k) {
+    switch (step.predictor) {
+      case CoarsePredictor::kFirst: out[k] = a ? a[k] : 0; break;
+      case CoarsePredictor::kDelta: out[k] = a[k]; break;
+      case CoarsePredictor::kAverage: out[k] = FloorDiv(int64_t(a[k]) + b[k] + 1, 2); break;
+      case CoarsePredictor::kParallelogram: out[k] = int64_t(a[k]) + b[k] - c[k]; break;
+    }
+  }
+}
+
+void PredictAverage(const uint32_t* link, uint32_t link_size, const int32_t* q, uint32_t K, int64_t* out) {
+  for (uint32_t k = 0; k < K; ++k) {
+    int64_t sum = 0;
+    for (uint32_t i = 0; i < link_size; ++i) sum += q[size_t(link[i]) * K + k];
+    out[k] = NeighbourhoodAverage(sum, link_size);
+  }
+}
+
+int CoarseRefs(const CoarseStep& step, const int32_t* residuals, uint32_t K, const int32_t** refs) {
+  int n = 0;
+  for (uint32_t r : step.ref) {
+    if (r != kNoVertex) refs[n++] = residuals + size_t(r) * K;
+  }
+  return n;
+}
+
+}  // namespace morphpack

@@ -1,0 +1,71 @@
+// Coding of the quantized PCA coefficient vectors (spec A.8): integer predictions with exact
+// rounding, and the context model of their residuals.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/range_coder.h"
+
+namespace morphpack {
+
+// floor(a / b) for b > 0, on any sign of a.
+inline int64_t FloorDiv(int64_t a, int64_t b) {
+  int64_t q = a / b;
+  return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+
+// Neighbourhood average, rounded half up: floor((2*sum + n) / (2n)) (spec A.8.3).
+inline int32_t NeighbourhoodAverage(int64_t sum, int64_t n) {
+  return int32_t(FloorDiv(2 * sum + n, 2 * n));
+}
+
+// Residual classes: the coarse mesh, the finest level, the levels in between. They differ
+// markedly in statistics (the paper's Figure 4), so each has its own contexts.
+enum ResidualKind : int { kResidualCoarse = 0, kResidualFinest = 1, kResidualLevel = 2 };
+
+class CoefficientModel {
+ public:
+  explicit CoefficientModel(uint32_t basis_count);
+
+  // Residuals of one vertex, coefficient 0..K-1. `refs` point at the residual vectors of the
+  // vertices its prediction used (they give the neighbourhood context, spec A.8.4).
+  void Encode(RangeEncoder* enc, int kind, const int32_t* residual, const int32_t* const* refs,
+              int ref_count);
+  bool Decode(RangeDecoder* dec, int kind, int32_t* residual, const int32_t* const* refs,
+              int ref_count);
+
+  static constexpr int kBuckets = 13;
+
+ private:
+  IntegerContext* Context(int kind, uint32_t k, int32_t previous, const int32_t* const* refs,
+                          int ref_count);
+  uint32_t basis_count_;
+  std::vector<IntegerContext> contexts_;  // [kind][bucket(k)][previous][neighbourhood]
+};
+
+int BasisBucket(uint32_t k);
+
+}  // namespace morphpack
+
+#include "common/topology.h"
+
+namespace morphpack {
+
+// Prediction of a coarse vertex's K quantized coefficients from already decoded vertices
+// (spec A.7.2), written to out. q is the V x K matrix, vertex-major.
+void PredictCoarse(const CoarseStep& step, const int32_t* q, uint32_t K, int64_t* out);
+// Neighbourhood-average prediction from the link (spec A.8.3).
+void PredictAverage(const uint32_t* link, uint32_t link_size, const int32_t* q, uint32_t K, int64_t* out);
+// Residual vectors that give the context of a coarse vertex (its prediction's references).
+int CoarseRefs(const CoarseStep& step, const int32_t* residuals, uint32_t K, const int32_t** refs);
+
+// Grouping coding context of an eligible vertex at a step (spec A.6.4).
+inline int GroupingContext(uint32_t step, size_t cycle_size) {
+  uint32_t s = step - 1 < 3 ? step - 1 : 3;
+  size_t d = cycle_size - 3 < 3 ? cycle_size - 3 : 3;
+  return int(s * 4 + d);
+}
+constexpr int kGroupingContexts = 16;
+
+}  // namespace morphpack

@@ -1,0 +1,165 @@
+#include "common/range_coder.h"
+
+#include <cmath>
+
+namespace morphpack {
+
+namespace {
+constexpr uint32_t kTop = 1u << 24;
+}
+
+double BitModel::Cost(int bit) const {
+  double p0 = P12() / 4096.0;
+  return -std::log2(bit ? 1.0 - p0 : p0);
+}
+
+void RangeEncoder::ShiftLow() {
+  // Carry propagation: bytes equal to 0xFF wait in cache_size_ until the carry is known.
+  if (uint32_t(low_) < 0xFF000000u || (low_ >> 32) != 0) {
+    uint8_t carry = uint8_t(low_ >> 32);
+    uint8_t temp = cache_;
+    do {
+      out_->push_back(uint8_t(temp + carry));
+      temp = 0xFF;
+    } while (--cache_size_ != 0);
+    cache_ = uint8_t(low_ >> 24);
+  }
+  cache_size_++;
+  low_ = (low_ & 0x00FFFFFFu) << 8;
+}
+
+void RangeEncoder::Encode(BitModel* model, int bit) {
+  uint32_t bound = (range_ >> 12) * model->P12();
+  if (bit == 0) {
+    range_ = bound;
+  } else {
+    low_ += bound;
+    range_ -= bound;
+  }
+  model->Update(bit);
+  while (range_ < kTop) {
+    range_ <<= 8;
+    ShiftLow();
+  }
+}
+
+void RangeEncoder::EncodeDirect(uint32_t value, int bit_count) {
+  for (int i = bit_count - 1; i >= 0; --i) {
+    range_ >>= 1;
+    if ((value >> i) & 1u) low_ += range_;
+    while (range_ < kTop) {
+      range_ <<= 8;
+      ShiftLow();
+    }
+  }
+}
+
+void RangeEncoder::Finish() {
+  for (int i = 0; i < 5; ++i) ShiftLow();
+}
+
+RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size_(size) {
+  if (Next() != 0) failed_ = true;
+  for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | Next();
+  if (code_ == 0xFFFFFFFFu) failed_ = true;
+}
+
+int RangeDecoder::Decode(BitModel* model) {
+  uint32_t bound = (range_ >> 12) * model->P12();
+  int bit;
+  if (code_ < bound) {
+    range_ = bound;
+    bit = 0;
+  } else {
+    code_ -= bound;
+    range_ -= bound;
+    bit = 1;
+  }
+  model->Update(bit);
+  while (range_ < kTop) {
+    range_ <<= 8;
+    code_ = (code_ << 8) | Next();
+  }
+  // A valid stream keeps code < range; anything else is corrupt (and would decode garbage).
+  if (code_ >= range_) failed_ = true;
+  return bit;
+}
+
+uint32_t RangeDecoder::DecodeDirect(int bit_count) {
+  uint32_t value = 0;
+  for (int i = 0; i < bit_count; ++i) {
+    range_ >>= 1;
+    uint32_t bit = code_ >= range_ ? 1u : 0u;
+    if (bit) code_ -= range_;
+    value = (value << 1) | bit;
+    while (range_ < kTop) {
+      range_ <<= 8;
+      code_ = (code_ << 8) | Next();
+    }
+    if (code_ >= range_) failed_ = true;
+  }
+  return value;
+}
+
+void EncodeInteger(RangeEncoder* enc, IntegerContext* ctx, int32_t value) {
+  enc->Encode(&ctx->zero, value == 0 ? 0 : 1);
+  if (value == 0) return;
+  enc->Encode(&ctx->sign, value < 0 ? 1 : 0);
+  uint32_t magnitude = uint32_t(value < 0 ? -int64_t(value) : int64_t(value)) - 1;
+  for (int i = 0; i < IntegerContext::kUnaryLimit; ++i) {
+    int more = magnitude > uint32_t(i) ? 1 : 0;
+    enc->Encode(&ctx->unary[i], more);
+    if (!more) return;
+  }
+  // Exp-Golomb of rest = magnitude - kUnaryLimit: prefix of n ones then a zero (adaptive),
+  // then the n low bits of (rest + 1) below its leading one (equiprobable).
+  uint32_t rest = magnitude - IntegerContext::kUnaryLimit + 1;
+  int n = 0;
+  while ((rest >> (n + 1)) != 0) ++n;
+  for (int i = 0; i < n; ++i) enc->Encode(&ctx->escape[i], 1);
+  enc->Encode(&ctx->escape[n], 0);
+  enc->EncodeDirect(rest & ((1u << n) - 1u), n);
+}
+
+bool DecodeInteger(RangeDecoder* dec, IntegerContext* ctx, int32_t* value) {
+  if (dec->Decode(&ctx->zero) == 0) {
+    *value = 0;
+    return true;
+  }
+  int negative = dec->Decode(&ctx->sign);
+  uint32_t magnitude = 0;
+  int i = 0;
+  for (; i < IntegerContext::kUnaryLimit; ++i) {
+    if (!dec->Decode(&ctx->unary[i])) break;
+  }
+  magnitude = uint32_t(i);
+  if (i == IntegerContext::kUnaryLimit) {
+    int n = 0;
+    while (dec->Decode(&ctx->escape[n])) {
+      if (++n > IntegerContext::kMaxEscapeBits - 1) return false;  // spec A.4.5: invalid
+    }
+    uint32_t rest = (1u << n) | dec->DecodeDirect(n);
+    magnitude = uint32_t(IntegerContext::kUnaryLimit) + rest - 1;
+  }
+  int64_t v = int64_t(magnitude) + 1;
+  *value = int32_t(negative ? -v : v);
+  return !dec->Failed();
+}
+
+double IntegerCost(const IntegerContext& ctx, int32_t value) {
+  double bits = ctx.zero.Cost(value == 0 ? 0 : 1);
+  if (value == 0) return bits;
+  bits += ctx.sign.Cost(value < 0);
+  uint32_t magnitude = uint32_t(value < 0 ? -int64_t(value) : int64_t(value)) - 1;
+  for (int i = 0; i < IntegerContext::kUnaryLimit; ++i) {
+    int more = magnitude > uint32_t(i) ? 1 : 0;
+    bits += ctx.unary[i].Cost(more);
+    if (!more) return bits;
+  }
+  uint32_t rest = magnitude - IntegerContext::kUnaryLimit + 1;
+  int n = 0;
+  while ((rest >> (n + 1)) != 0) ++n;
+  return bits + 2.0 * n + 1.0;
+}
+
+}  // namespace morphpack

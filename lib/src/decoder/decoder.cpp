@@ -1,0 +1,431 @@
+// The decoder behind the C API of morphpack.h: section parsing (spec A.2), basis (A.5),
+// grouping and decimation replay (A.6), coarse traversal (A.7), refinement (A.8).
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "common/basis_coder.h"
+#include "common/bitstream.h"
+#include "common/coefficient_coder.h"
+#include "common/range_coder.h"
+#include "common/topology.h"
+#include "morphpack/morphpack.h"
+
+using namespace morphpack;
+
+struct mpk_decoder {
+  StreamHeader header;
+  std::vector<uint32_t> indices;
+  uint32_t sections_done = 1;
+  std::string message;
+
+  QuantizedBasis qbasis;
+  std::vector<float> mean, basis;
+
+  std::unique_ptr<DecimationMesh> mesh;
+  std::vector<LevelRecord> levels;  // levels[s - 1]: step s
+  std::vector<CoarseStep> coarse_order;
+
+  std::vector<int32_t> q;         // V x K quantized coefficients, current best
+  std::vector<int32_t> residual;  // V x K decoded residuals (zero where not yet refined)
+  uint32_t refined = 0;
+
+  uint32_t K() const { return header.basis_count; }
+  uint32_t V() const { return header.vertex_count; }
+  // Sections expected: HEADER, BASIS, GROUPING, COARSE, then level_count LEVEL sections.
+  bool CoarseDone() const { return sections_done >= 4; }
+};
+
+namespace {
+
+mpk_result Fail(mpk_decoder* d, int code, const std::string& message) {
+  d->message = message;
+  return mpk_result(code);
+}
+
+// Re-predicts every level not yet refined from its links with zero residual (spec A.8.5):
+// the positions a loader shows before the rest of the file arrives.
+void PredictUnrefined(uint32_t first_unrefined_step, const std::vector<LevelRecord>& levels, uint32_t K,
+                      std::vector<int32_t>* q) {
+  std::vector<int64_t> pred(K);
+  for (uint32_t s = first_unrefined_step; s >= 1; --s) {
+    const LevelRecord& rec = levels[s - 1];
+    for (size_t i = 0; i < rec.vertices.size(); ++i) {
+      const uint32_t* link = rec.links.data() + rec.link_offsets[i];
+      uint32_t n = rec.link_offsets[i + 1] - rec.link_offsets[i];
+      PredictAverage(link, n, q->data(), K, pred.data());
+      int32_t* out = q->data() + size_t(rec.vertices[i]) * K;
+      for (uint32_t k = 0; k < K; ++k) {
+        // Averages of bounded values stay bounded: no clamp is needed here.
+        out[k] = int32_t(pred[k]);
+      }
+    }
+  }
+}
+
+mpk_result AddBasis(mpk_decoder* d, const SectionView& s) {
+  QuantizedBasis b;
+  b.frame_count = d->header.frame_count;
+  b.basis_count = d->K();
+  std::string msg;
+  int r = DecodeBasisPayload(s.payload, s.payload_size, &b, &msg);
+  if (r != MPK_OK) return Fail(d, r, msg);
+  d->qbasis = std::move(b);
+  DequantizeBasis(d->qbasis, &d->mean, &d->basis);
+  return MPK_OK;
+}
+
+mpk_result AddGrouping(mpk_decoder* d, const SectionView& s) {
+  auto mesh = std::make_unique<DecimationMesh>(d->V(), d->indices.data(), d->indices.size() / 3);
+  std::vector<LevelRecord> levels(d->header.level_count);
+  RangeDecoder dec(s.payload, s.payload_size);
+  BitModel models[kGroupingContexts];
+  for (uint32_t step = 1; step <= d->header.level_count; ++step) {
+    LevelRecord& rec = levels[step - 1];
+    rec.link_offsets.push_back(0);
+    bool ok = RunDecimationStep(mesh.get(), step,
+                                [&](uint32_t, const RemovalPlan& plan) -> int {
+                                  int bit = dec.Decode(&models[GroupingContext(step, plan.cycle.size())]);
+                                  return dec.Failed() ? -1 : bit;
+                                },
+                                &rec);
+    if (!ok) return Fail(d, MPK_ERROR_TRUNCATED, "GROUPING: range-coded data ends early at level " + std::to_string(step));
+    if (rec.vertices.size() != d->header.level_vertex_counts[step - 1]) {
+      return Fail(d, MPK_ERROR_TOPOLOGY,
+                  "GROUPING: level " + std::to_string(step) + " removes " + std::to_string(rec.vertices.size()) +
+                      " vertices, the header declares " + std::to_string(d->header.level_vertex_counts[step - 1]));
+    }
+  }
+  if (!dec.AtExactEnd()) {
+    return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_TRAILING,
+                dec.Failed() ? "GROUPING: range-coded data ends early" : "GROUPING: bytes left after the last level");
+  }
+  d->coarse_order = TraverseCoarse(*mesh);
+  d->mesh = std::move(mesh);
+  d->levels = std::move(levels);
+  return MPK_OK;
+}
+
+mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
+  const uint32_t K = d->K();
+  std::vector<int32_t> q(size_t(d->V()) * K, 0), res(size_t(d->V()) * K, 0);
+  RangeDecoder dec(s.payload, s.payload_size);
+  CoefficientModel model(K);
+  std::vector<int64_t> pred(K);
+  const int32_t* refs[3];
+  for (const CoarseStep& step : d->coarse_order) {
+    PredictCoarse(step, q.data(), K, pred.data());
+    int nref = CoarseRefs(step, res.data(), K, refs);
+    int32_t* r = res.data() + size_t(step.vertex) * K;
+    if (!model.Decode(&dec, kResidualCoarse, r, refs, nref)) {
+      return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
+                  "COARSE: residuals end early or are corrupt at vertex " + std::to_string(step.vertex));
+    }
+    int32_t* out = q.data() + size_t(step.vertex) * K;
+    for (uint32_t k = 0; k < K; ++k) {
+      int64_t v = pred[k] + r[k];
+      if (v > kMaxQuantized || v < -kMaxQuantized) {
+        return Fail(d, MPK_ERROR_CORRUPT, "COARSE: coefficient out of range at vertex " + std::to_string(step.vertex));
+      }
+      out[k] = int32_t(v);
+    }
+  }
+  if (!dec.AtExactEnd()) {
+    return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_TRAILING,
+                dec.Failed() ? "COARSE: range-coded data ends early" : "COARSE: bytes left after the last vertex");
+  }
+  PredictUnrefined(d->header.level_count, d->levels, K, &q);
+  d->q = std::move(q);
+  d->residual = std::move(res);
+  d->refined = 0;
+  return MPK_OK;
+}
+
+mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
+  const uint32_t K = d->K();
+  const uint32_t step = d->header.level_count - d->refined;
+  if (s.index != step) {
+    return Fail(d, MPK_ERROR_ORDER,
+                "LEVEL: section refines level " + std::to_string(s.index) + ", expected level " + std::to_string(step));
+  }
+  std::vector<int32_t> q = d->q, res = d->residual;
+  const LevelRecord& rec = d->levels[step - 1];
+  RangeDecoder dec(s.payload, s.payload_size);
+  CoefficientModel model(K);
+  std::vector<int64_t> pred(K);
+  std::vector<const int32_t*> refs;
+  const int kind = step == 1 ? kResidualFinest : kResidualLevel;
+  for (size_t i = 0; i < rec.vertices.size(); ++i) {
+    const uint32_t v = rec.vertices[i];
+    const uint32_t* link = rec.links.data() + rec.link_offsets[i];
+    const uint32_t n = rec.link_offsets[i + 1] - rec.link_offsets[i];
+    PredictAverage(link, n, q.data(), K, pred.data());
+    refs.resize(n);
+    for (uint32_t j = 0; j < n; ++j) refs[j] = res.data() + size_t(link[j]) * K;
+    int32_t* r = res.data() + size_t(v) * K;
+    if (!model.Decode(&dec, kind, r, refs.data(), int(n))) {
+      return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
+                  "LEVEL " + std::to_string(step) + ": residuals end early or are corrupt at vertex " + std::to_string(v));
+    }
+    int32_t* out = q.data() + size_t(v) * K;
+    for (uint32_t k = 0; k < K; ++k) {
+      int64_t value = pred[k] + r[k];
+      if (value > kMaxQuantized || value < -kMaxQuantized) {
+        return Fail(d, MPK_ERROR_CORRUPT,
+                    "LEVEL " + std::to_string(step) + ": coefficient out of range at vertex " + std::to_string(v));
+      }
+      out[k] = int32_t(value);
+    }
+  }
+  if (!dec.AtExactEnd()) {
+    return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_TRAILING,
+                "LEVEL " + std::to_string(step) + (dec.Failed() ? ": range-coded data ends early" : ": bytes left after the last vertex"));
+  }
+  if (step > 1) PredictUnrefined(step - 1, d->levels, K, &q);
+  d->q = std::move(q);
+  d->residual = std::move(res);
+  d->refined++;
+  return MPK_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* mpk_result_string(mpk_result r) {
+  switch (r) {
+    case MPK_OK: return "ok";
+    case MPK_ERROR_ARGUMENT: return "invalid argument";
+    case MPK_ERROR_TRUNCATED: return "stream truncated";
+    case MPK_ERROR_MAGIC: return "not a morphpack stream";
+    case MPK_ERROR_VERSION: return "unsupported bitstream version";
+    case MPK_ERROR_CHECKSUM: return "section checksum mismatch";
+    case MPK_ERROR_CORRUPT: return "corrupt stream";
+    case MPK_ERROR_TOPOLOGY: return "triangles or level grouping inconsistent with the stream";
+    case MPK_ERROR_LIMIT: return "declared size above the decoder limits";
+    case MPK_ERROR_TRAILING: return "trailing bytes after a section's data";
+    case MPK_ERROR_ORDER: return "section out of order";
+    case MPK_ERROR_MEMORY: return "out of memory";
+  }
+  return "unknown result code";
+}
+
+mpk_result mpk_read_header(const void* header, size_t size, mpk_info* info) {
+  if (header == nullptr || info == nullptr) return MPK_ERROR_ARGUMENT;
+  StreamHeader h;
+  std::string msg;
+  int r = ReadHeaderSection(static_cast<const uint8_t*>(header), size, &h, &msg);
+  if (r != MPK_OK) return mpk_result(r);
+  info->version_major = h.version_major;
+  info->version_minor = h.version_minor;
+  info->vertex_count = h.vertex_count;
+  info->triangle_count = h.triangle_count;
+  info->frame_count = h.frame_count;
+  info->basis_count = h.basis_count;
+  info->level_count = h.level_count;
+  info->coefficient_step = h.step;
+  return MPK_OK;
+}
+
+mpk_result mpk_decoder_create(const void* header, size_t header_size, const uint32_t* triangles,
+                              size_t index_count, mpk_decoder** out) {
+  if (out == nullptr) return MPK_ERROR_ARGUMENT;
+  *out = nullptr;
+  if (header == nullptr || (triangles == nullptr && index_count != 0)) return MPK_ERROR_ARGUMENT;
+  try {
+    auto d = std::make_unique<mpk_decoder>();
+    std::string msg;
+    int r = ReadHeaderSection(static_cast<const uint8_t*>(header), header_size, &d->header, &msg);
+    if (r != MPK_OK) return mpk_result(r);
+    if (index_count % 3 != 0 || index_count / 3 != d->header.triangle_count) return MPK_ERROR_TOPOLOGY;
+    // Every vertex could belong to a triangle (spec A.9): ties V to the bytes given.
+    if (uint64_t(d->header.vertex_count) > 3ull * d->header.triangle_count + 3) return MPK_ERROR_TOPOLOGY;
+    for (size_t i = 0; i < index_count; ++i) {
+      if (triangles[i] >= d->header.vertex_count) return MPK_ERROR_TOPOLOGY;
+    }
+    d->indices.assign(triangles, triangles + index_count);
+    *out = d.release();
+    return MPK_OK;
+  } catch (const std::bad_alloc&) {
+    return MPK_ERROR_MEMORY;
+  }
+}
+
+mpk_result mpk_decoder_add_section(mpk_decoder* d, const void* data, size_t size) {
+  if (d == nullptr || (data == nullptr && size != 0)) return MPK_ERROR_ARGUMENT;
+  d->message.clear();
+  try {
+    SectionView s;
+    std::string msg;
+    int r = ParseSection(static_cast<const uint8_t*>(data), size, &s, &msg);
+    if (r != MPK_OK) return Fail(d, r, msg);
+    const uint32_t total = 4 + d->header.level_count;
+    if (d->sections_done >= total) return Fail(d, MPK_ERROR_ORDER, "all sections were already added");
+    static const uint8_t kExpected[] = {kSectionHeader, kSectionBasis, kSectionGrouping, kSectionCoarse};
+    uint8_t expected = d->sections_done < 4 ? kExpected[d->sections_done] : uint8_t(kSectionLevel);
+    if (s.type != expected) {
+      return Fail(d, MPK_ERROR_ORDER,
+                  "section of type " + std::to_string(s.type) + " where type " + std::to_string(expected) + " was expected");
+    }
+    if (s.type != kSectionLevel && s.index != 0) return Fail(d, MPK_ERROR_CORRUPT, "non-zero index on a non-LEVEL section");
+    mpk_result res = MPK_OK;
+    switch (s.type) {
+      case kSectionBasis: res = AddBasis(d, s); break;
+      case kSectionGrouping: res = AddGrouping(d, s); break;
+      case kSectionCoarse: res = AddCoarse(d, s); break;
+      default: res = AddLevel(d, s); break;
+    }
+    if (res == MPK_OK) d->sections_done++;
+    return res;
+  } catch (const std::bad_alloc&) {
+    return Fail(d, MPK_ERROR_MEMORY, "out of memory");
+  }
+}
+
+mpk_result mpk_decoder_get_info(const mpk_decoder* d, mpk_info* info) {
+  if (d == nullptr || info == nullptr) return MPK_ERROR_ARGUMENT;
+  const StreamHeader& h = d->header;
+  *info = mpk_info{h.version_major, h.version_minor, h.vertex_count, h.triangle_count,
+                   h.frame_count,   h.basis_count,   h.level_count,  h.step};
+  return MPK_OK;
+}
+
+const char* mpk_decoder_last_message(const mpk_decoder* d) { return d ? d->message.c_str() : ""; }
+uint32_t mpk_decoder_sections_done(const mpk_decoder* d) { return d ? d->sections_done : 0; }
+uint32_t mpk_decoder_levels_refined(const mpk_decoder* d) { return d ? d->refined : 0; }
+
+mpk_result mpk_decoder_get_basis(const mpk_decoder* d, float* mean, float* basis) {
+  if (d == nullptr || d->sections_done < 2) return MPK_ERROR_ORDER;
+  if (mean) std::memcpy(mean, d->mean.data(), d->mean.size() * sizeof(float));
+  if (basis) std::memcpy(basis, d->basis.data(), d->basis.size() * sizeof(float));
+  return MPK_OK;
+}
+
+mpk_result mpk_decoder_get_coefficients(const mpk_decoder* d, float* dst, size_t stride) {
+  if (d == nullptr || !d->CoarseDone()) return MPK_ERROR_ORDER;
+  const uint32_t K = d->K();
+  if (dst == nullptr || stride < K) return MPK_ERROR_ARGUMENT;
+  const float step = d->header.step;
+  for (uint32_t v = 0; v < d->V(); ++v) {
+    const int32_t* q = d->q.data() + size_t(v) * K;
+    for (uint32_t k = 0; k < K; ++k) dst[size_t(v) * stride + k] = float(q[k]) * step;
+  }
+  return MPK_OK;
+}
+
+mpk_result mpk_decoder_get_quantized(const mpk_decoder* d, int32_t* dst, size_t count) {
+  if (d == nullptr || !d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (dst == nullptr || count < d->q.size()) return MPK_ERROR_ARGUMENT;
+  std::memcpy(dst, d->q.data(), d->q.size() * sizeof(int32_t));
+  return MPK_OK;
+}
+
+mpk_result mpk_decoder_get_positions(const mpk_decoder* d, uint32_t frame, float* dst, size_t stride) {
+  if (d == nullptr || !d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (dst == nullptr || stride < 3 || frame >= d->header.frame_count) return MPK_ERROR_ARGUMENT;
+  const uint32_t K = d->K(), F = d->header.frame_count;
+  // The frame's slice of the basis, scaled by the step, so that positions are
+  // mean + sum_k q_vk * (step * B_k(frame)).
+  std::vector<float> slice(size_t(K) * 3);
+  for (uint32_t k = 0; k < K; ++k) {
+    for (uint32_t a = 0; a < 3; ++a) {
+      slice[k * 3 + a] = d->basis[size_t(k) * 3 * F + size_t(a) * F + frame] * d->header.step;
+    }
+  }
+  const float mx = d->mean[frame], my = d->mean[F + frame], mz = d->mean[2 * size_t(F) + frame];
+  for (uint32_t v = 0; v < d->V(); ++v) {
+    const int32_t* q = d->q.data() + size_t(v) * K;
+    float x = mx, y = my, z = mz;
+    for (uint32_t k = 0; k < K; ++k) {
+      const float c = float(q[k]);
+      x += c * slice[k * 3];
+      y += c * slice[k * 3 + 1];
+      z += c * slice[k * 3 + 2];
+    }
+    float* o = dst + size_t(v) * stride;
+    o[0] = x;
+    o[1] = y;
+    o[2] = z;
+  }
+  return MPK_OK;
+}
+
+mpk_result mpk_decoder_get_triangles(const mpk_decoder* d, uint32_t* dst, size_t capacity, size_t* count) {
+  if (d == nullptr || !d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (count == nullptr) return MPK_ERROR_ARGUMENT;
+  try {
+    std::vector<Triangle> tris = d->mesh->TrianglesAtStep(d->header.level_count - d->refined);
+    *count = tris.size();
+    if (dst == nullptr) return MPK_OK;
+    if (capacity < tris.size()) return MPK_ERROR_ARGUMENT;
+    for (size_t t = 0; t < tris.size(); ++t) {
+      for (int i = 0; i < 3; ++i) dst[3 * t + size_t(i)] = tris[t][size_t(i)];
+    }
+    return MPK_OK;
+  } catch (const std::bad_alloc&) {
+    return MPK_ERROR_MEMORY;
+  }
+}
+
+void mpk_decoder_destroy(mpk_decoder* d) { delete d; }
+
+mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out) {
+  if (out == nullptr) return MPK_ERROR_ARGUMENT;
+  *out = nullptr;
+  if (data == nullptr) return MPK_ERROR_ARGUMENT;
+  ByteReader in(static_cast<const uint8_t*>(data), size);
+  uint8_t magic[4];
+  for (auto& b : magic) {
+    if (!in.U8(&b)) return MPK_ERROR_TRUNCATED;
+  }
+  if (std::memcmp(magic, "MPKC", 4) != 0) return MPK_ERROR_MAGIC;
+  uint32_t version, vertex_count, triangle_count, section_count;
+  if (!in.U32(&version) || !in.U32(&vertex_count) || !in.U32(&triangle_count) || !in.U32(&section_count)) {
+    return MPK_ERROR_TRUNCATED;
+  }
+  if (version != 1) return MPK_ERROR_VERSION;
+  if (section_count < 4 || section_count > 4 + kMaxLevels || triangle_count > kMaxTriangles) return MPK_ERROR_LIMIT;
+  std::vector<uint32_t> sizes(section_count);
+  uint64_t total = 0;
+  for (auto& s : sizes) {
+    if (!in.U32(&s)) return MPK_ERROR_TRUNCATED;
+    total += s;
+  }
+  // Declared sizes against the bytes present, before any allocation.
+  if (uint64_t(triangle_count) * 12 + total > in.Remaining()) return MPK_ERROR_TRUNCATED;
+  if (uint64_t(triangle_count) * 12 + total < in.Remaining()) return MPK_ERROR_TRAILING;
+  try {
+    std::vector<uint32_t> indices(size_t(triangle_count) * 3);
+    for (auto& i : indices) in.U32(&i);
+    const uint8_t* p = in.Current();
+    mpk_decoder* d = nullptr;
+    mpk_result r = mpk_decoder_create(p, sizes[0], indices.data(), indices.size(), &d);
+    if (r != MPK_OK) return r;
+    if (d->header.vertex_count != vertex_count) {
+      mpk_decoder_destroy(d);
+      return MPK_ERROR_CORRUPT;
+    }
+    p += sizes[0];
+    for (uint32_t i = 1; i < section_count; ++i) {
+      r = mpk_decoder_add_section(d, p, sizes[i]);
+      if (r != MPK_OK) {
+        mpk_decoder_destroy(d);
+        return r;
+      }
+      p += sizes[i];
+    }
+    if (d->sections_done != 4 + d->header.level_count) {
+      mpk_decoder_destroy(d);
+      return MPK_ERROR_TRUNCATED;
+    }
+    *out = d;
+    return MPK_OK;
+  } catch (const std::bad_alloc&) {
+    return MPK_ERROR_MEMORY;
+  }
+}
+
+}  // extern "C"

@@ -1,0 +1,592 @@
+// The encoder: trajectory PCA, decimation, quantization, predictive coding and the
+// rate-distortion search (spec A.1 gives the data flow; the paper's section 3 the scheme).
+#include "morphpack/encoder.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include "common/basis_coder.h"
+#include "common/bitstream.h"
+#include "common/coefficient_coder.h"
+#include "common/range_coder.h"
+#include "common/topology.h"
+#include "encoder/decimation.h"
+#include "encoder/pca.h"
+#include "morphpack/morphpack.h"
+
+namespace morphpack {
+
+size_t EncodeStats::total_bytes() const {
+  size_t t = header_bytes + basis_bytes + grouping_bytes + coarse_bytes;
+  for (size_t b : level_bytes) t += b;
+  return t;
+}
+
+namespace {
+
+// Ratio of a basis vector's quantization step to Delta / sqrt(energy): the step that
+// balances basis and coefficient error per bit (spec rationale R.2). Measured best on the
+// shared data sets among 0.5, 0.7, 1, 1.4, 2.
+constexpr double kBasisStepScale = 1.0;
+
+// Everything that depends on the input alone, computed once.
+struct Analysis {
+  uint32_t V = 0, F = 0;
+  TrajectoryMatrix X;  // centred trajectories, V x 3F
+  PcaResult pca;
+  double kg_denominator = 0;  // ||A - E(A)||^2: E(A) is the mean trajectory (per-frame centroid)
+  double bbox_diagonal = 0;
+  DecimationResult decimation;
+  // Per level count n: the coarse traversal of the mesh after n steps.
+  std::vector<std::vector<CoarseStep>> coarse_orders;
+  std::vector<std::vector<uint8_t>> grouping_sections;  // per n, framed
+};
+
+// One point of the search: a basis size and step with its quantized data and error.
+struct Trial {
+  uint32_t K = 0;
+  double step = 0;
+  QuantizedBasis basis;
+  std::vector<int32_t> q;  // V x K
+  double error_energy = 0;
+  double max_error = 0;  // absolute
+  bool valid = false;
+};
+
+void Progress(const EncoderOptions& o, double f, const char* phase) {
+  if (o.progress) o.progress(f, phase, o.progress_user);
+}
+
+int32_t RoundToInt(double x) { return int32_t(std::llround(x)); }
+
+// Quantizes mean and basis (spec A.5) and fits and quantizes the coefficients against the
+// decoded basis (closed loop: coefficients see exactly what the decoder will have).
+bool RunTrial(const Analysis& an, uint32_t K, double step, bool want_max, Trial* t) {
+  const uint32_t V = an.V, D = 3 * an.F;
+  t->K = K;
+  t->step = step;
+  t->valid = false;
+  QuantizedBasis& qb = t->basis;
+  qb.frame_count = an.F;
+  qb.basis_count = K;
+  qb.steps.assign(K + 1, 0.0f);
+  qb.orders.assign(K + 1, 0);
+  qb.values.assign(size_t(K + 1) * D, 0);
+  auto quantize_vector = [&](size_t i, const double* values, double s) {
+    double peak = 0;
+    for (uint32_t j = 0; j < D; ++j) peak = std::max(peak, std::fabs(values[j]));
+    // Keep quantized values within 2^22 so that every predictor residual fits the coder.
+    s = std::max(s, peak / double(1 << 22));
+    if (!(s > 0)) s = 1.0;
+    float sf = float(s);
+    if (!(sf > 0.0f) || !std::isfinite(sf)) sf = std::numeric_limits<float>::min();
+    qb.steps[i] = sf;
+    int32_t* q = qb.values.data() + i * D;
+    for (uint32_t j = 0; j < D; ++j) q[j] = RoundToInt(values[j] / double(sf));
+    qb.orders[i] = ChooseBasisOrder(q, an.F);
+  };
+  quantize_vector(0, an.pca.mean.data(), kBasisStepScale * step / std::sqrt(double(V)));
+  for (uint32_t k = 0; k < K; ++k) {
+    double energy = std::max(an.pca.energy(k), 1e-300);
+    quantize_vector(k + 1, an.pca.basis.col(k).data(), kBasisStepScale * step / std::sqrt(energy));
+  }
+  std::vector<float> mean_hat, basis_hat;
+  DequantizeBasis(qb, &mean_hat, &basis_hat);
+  // B: D x K decoded basis; d = mean - decoded mean.
+  Eigen::MatrixXf B(D, K);
+  for (uint32_t k = 0; k < K; ++k) {
+    for (uint32_t j = 0; j < D; ++j) B(j, k) = basis_hat[size_t(k) * D + j];
+  }
+  Eigen::VectorXf d(D);
+  for (uint32_t j = 0; j < D; ++j) d(j) = float(an.pca.mean(j) - double(mean_hat[j]));
+  Eigen::MatrixXd G = B.cast<double>().transpose() * B.cast<double>();
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(G);
+  if (ldlt.info() != Eigen::Success) return false;
+  // Coefficients: least squares against the decoded basis, C = (X + 1 d^T) B G^-1.
+  Eigen::MatrixXf P = an.X * B;
+  Eigen::RowVectorXf dB = d.transpose() * B;
+  P.rowwise() += dB;
+  Eigen::MatrixXd C = ldlt.solve(P.cast<double>().transpose());  // K x V
+  t->q.resize(size_t(V) * K);
+  for (uint32_t v = 0; v < V; ++v) {
+    for (uint32_t k = 0; k < K; ++k) {
+      double x = C(k, v) / step;
+      if (!(std::fabs(x) < double(kMaxQuantized))) return false;
+      t->q[size_t(v) * K + k] = RoundToInt(x);
+    }
+  }
+  // Exact error of the decoded result, blockwise: || X + 1 d^T - Q step B^T ||^2.
+  double energy = 0, max_sq = 0;
+  constexpr uint32_t kBlock = 512;
+  Eigen::MatrixXf Qb;
+  Eigen::MatrixXf Bt = (B * float(step)).transpose();  // K x D
+  for (uint32_t r = 0; r < V; r += kBlock) {
+    uint32_t n = std::min(kBlock, V - r);
+    Qb.resize(n, K);
+    for (uint32_t i = 0; i < n; ++i) {
+      for (uint32_t k = 0; k < K; ++k) Qb(i, k) = float(t->q[size_t(r + i) * K + k]);
+    }
+    Eigen::MatrixXf rec = Qb * Bt;  // n x D
+    for (uint32_t i = 0; i < n; ++i) {
+      const float* x = an.X.row(r + i).data();
+      for (uint32_t j = 0; j < D; ++j) {
+        double e = double(x[j]) + double(d(j)) - double(rec(i, j));
+        energy += e * e;
+      }
+      if (want_max) {
+        for (uint32_t f = 0; f < an.F; ++f) {
+          double sq = 0;
+          for (uint32_t a = 0; a < 3; ++a) {
+            uint32_t j = a * an.F + f;
+            double e = double(x[j]) + double(d(j)) - double(rec(i, j));
+            sq += e * e;
+          }
+          max_sq = std::max(max_sq, sq);
+        }
+      }
+    }
+  }
+  t->error_energy = energy;
+  t->max_error = std::sqrt(max_sq);
+  t->valid = true;
+  return true;
+}
+
+struct CoefficientSections {
+  std::vector<uint8_t> coarse;             // framed
+  std::vector<std::vector<uint8_t>> levels;  // framed, index s-1
+  double coded_bits = 0;
+  std::map<int32_t, uint64_t> histogram;
+  size_t total() const {
+    size_t t = coarse.size();
+    for (const auto& l : levels) t += l.size();
+    return t;
+  }
+};
+
+// Codes the quantized coefficients for n levels (spec A.7, A.8). Residuals are exact
+// integer differences from the decoder's own predictions, so nothing drifts.
+CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint32_t n, bool want_histogram) {
+  const uint32_t K = t.K;
+  CoefficientSections out;
+  std::vector<int32_t> res(t.q.size(), 0);
+  std::vector<int64_t> pred(K);
+  std::vector<int32_t> r(K);
+  {
+    std::vector<uint8_t> payload;
+    RangeEncoder enc(&payload);
+    CoefficientModel model(K);
+    const int32_t* refs[3];
+    for (const CoarseStep& s : an.coarse_orders[n]) {
+      PredictCoarse(s, t.q.data(), K, pred.data());
+      int32_t* rv = res.data() + size_t(s.vertex) * K;
+      for (uint32_t k = 0; k < K; ++k) rv[k] = int32_t(t.q[size_t(s.vertex) * K + k] - pred[k]);
+      int nref = CoarseRefs(s, res.data(), K, refs);
+      model.Encode(&enc, kResidualCoarse, rv, refs, nref);
+      if (want_histogram) {
+        for (uint32_t k = 0; k < K; ++k) out.histogram[rv[k]]++;
+      }
+    }
+    enc.Finish();
+    out.coarse = FrameSection(kSectionCoarse, 0, payload);
+  }
+  out.levels.resize(n);
+  std::vector<const int32_t*> refs;
+  for (uint32_t step = n; step >= 1; --step) {
+    const LevelRecord& rec = an.decimation.levels[step - 1];
+    std::vector<uint8_t> payload;
+    RangeEncoder enc(&payload);
+    CoefficientModel model(K);
+    const int kind = step == 1 ? kResidualFinest : kResidualLevel;
+    for (size_t i = 0; i < rec.vertices.size(); ++i) {
+      const uint32_t v = rec.vertices[i];
+      const uint32_t* link = rec.links.data() + rec.link_offsets[i];
+      const uint32_t m = rec.link_offsets[i + 1] - rec.link_offsets[i];
+      PredictAverage(link, m, t.q.data(), K, pred.data());
+      int32_t* rv = res.data() + size_t(v) * K;
+      for (uint32_t k = 0; k < K; ++k) rv[k] = int32_t(t.q[size_t(v) * K + k] - pred[k]);
+      refs.resize(m);
+      for (uint32_t j = 0; j < m; ++j) refs[j] = res.data() + size_t(link[j]) * K;
+      model.Encode(&enc, kind, rv, refs.data(), int(m));
+      if (want_histogram) {
+        for (uint32_t k = 0; k < K; ++k) out.histogram[rv[k]]++;
+      }
+    }
+    enc.Finish();
+    out.levels[step - 1] = FrameSection(kSectionLevel, uint8_t(step), payload);
+  }
+  return out;
+}
+
+std::vector<uint8_t> EncodeGrouping(const DecimationResult& dec, uint32_t n) {
+  std::vector<uint8_t> payload;
+  RangeEncoder enc(&payload);
+  BitModel models[kGroupingContexts];
+  for (uint32_t s = 0; s < n; ++s) {
+    for (const auto& d : dec.decisions[s]) enc.Encode(&models[d.first], d.second);
+  }
+  enc.Finish();
+  return FrameSection(kSectionGrouping, 0, payload);
+}
+
+size_t HeaderBytes(uint32_t n) { return 34 + 4 * size_t(n); }
+
+// Bytes of the whole stream for a trial, choosing the level count with the fewest.
+size_t StreamBytes(const Analysis& an, const Trial& t, uint32_t* best_n, uint32_t n_min, uint32_t n_max) {
+  size_t basis = FrameSection(kSectionBasis, 0, EncodeBasisPayload(t.basis)).size();
+  size_t best = std::numeric_limits<size_t>::max();
+  for (uint32_t n = n_min; n <= n_max; ++n) {
+    size_t total = HeaderBytes(n) + basis + an.grouping_sections[n].size() + EncodeCoefficients(an, t, n, false).total();
+    if (total < best) {
+      best = total;
+      *best_n = n;
+    }
+  }
+  return best;
+}
+
+Status Validate(const DynamicMesh& m) {
+  if (m.vertex_count == 0) return Status::Error(StatusCode::kInvalidArgument, "mesh has no vertices");
+  if (m.frame_count == 0) return Status::Error(StatusCode::kInvalidArgument, "mesh has no frames");
+  if (m.triangles.size() % 3 != 0) {
+    return Status::Error(StatusCode::kInvalidArgument, "triangle index count is not a multiple of 3");
+  }
+  if (m.triangles.empty()) return Status::Error(StatusCode::kUnsupported, "mesh has no triangles");
+  if (m.positions.size() != size_t(m.vertex_count) * m.frame_count * 3) {
+    return Status::Error(StatusCode::kInvalidArgument,
+                         "positions hold " + std::to_string(m.positions.size()) + " floats, expected V*F*3 = " +
+                             std::to_string(size_t(m.vertex_count) * m.frame_count * 3));
+  }
+  if (m.vertex_count > kMaxVertices || m.triangle_count() > kMaxTriangles || m.frame_count > kMaxFrames) {
+    return Status::Error(StatusCode::kUnsupported, "mesh exceeds the bitstream limits of spec A.9");
+  }
+  if (uint64_t(m.vertex_count) > 3ull * m.triangle_count() + 3) {
+    return Status::Error(StatusCode::kUnsupported, "more vertices than the triangles can reference (spec A.9)");
+  }
+  for (size_t i = 0; i < m.triangles.size(); ++i) {
+    if (m.triangles[i] >= m.vertex_count) {
+      return Status::Error(StatusCode::kInvalidArgument, "triangle " + std::to_string(i / 3) + " has vertex index " +
+                                                              std::to_string(m.triangles[i]) + " >= vertex count " +
+                                                              std::to_string(m.vertex_count));
+    }
+  }
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    if (!std::isfinite(m.positions[i])) {
+      size_t f = i / (size_t(m.vertex_count) * 3), v = (i / 3) % m.vertex_count;
+      return Status::Error(StatusCode::kInvalidArgument,
+                           "position of vertex " + std::to_string(v) + " in frame " + std::to_string(f) + " is not finite");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResult* result) {
+  auto t_start = std::chrono::steady_clock::now();
+  Status st = Validate(mesh);
+  if (!st.ok()) return st;
+  if (options.rate_control == EncoderOptions::RateControl::kTargetKG && !(options.target_kg > 0)) {
+    return Status::Error(StatusCode::kInvalidArgument, "target KG error must be positive");
+  }
+  if (options.rate_control == EncoderOptions::RateControl::kMaxError && !(options.max_error > 0)) {
+    return Status::Error(StatusCode::kInvalidArgument, "maximum error must be positive");
+  }
+  if (options.max_levels > int(kMaxLevels)) {
+    return Status::Error(StatusCode::kInvalidArgument, "at most " + std::to_string(kMaxLevels) + " levels");
+  }
+  Analysis an;
+  an.V = mesh.vertex_count;
+  an.F = mesh.frame_count;
+  const uint32_t V = an.V, F = an.F, D = 3 * F;
+  Progress(options, 0.0, "pca");
+  an.X.resize(V, D);
+  for (uint32_t f = 0; f < F; ++f) {
+    const float* p = mesh.frame(f);
+    for (uint32_t v = 0; v < V; ++v) {
+      for (uint32_t a = 0; a < 3; ++a) an.X(v, a * F + f) = p[3 * size_t(v) + a];
+    }
+  }
+  {
+    float lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) lo[a] = hi[a] = mesh.positions[size_t(a)];
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+      lo[i % 3] = std::min(lo[i % 3], mesh.positions[i]);
+      hi[i % 3] = std::max(hi[i % 3], mesh.positions[i]);
+    }
+    double s = 0;
+    for (int a = 0; a < 3; ++a) s += double(hi[a] - lo[a]) * double(hi[a] - lo[a]);
+    an.bbox_diagonal = std::sqrt(s);
+  }
+  uint32_t max_basis = options.max_basis ? options.max_basis : std::min<uint32_t>(kMaxBasis, 512);
+  if (options.rate_control == EncoderOptions::RateControl::kFixed) {
+    if (options.basis_count == 0 || options.basis_count > std::min<uint32_t>(D, kMaxBasis)) {
+      return Status::Error(StatusCode::kInvalidArgument, "basis count must be in 1.." + std::to_string(std::min<uint32_t>(D, kMaxBasis)));
+    }
+    max_basis = options.basis_count;
+  }
+  an.pca = ComputePca(&an.X, max_basis);
+  // E(A) replaces each frame's coordinates by their centroid, which is the mean trajectory:
+  // the KG denominator is the energy of the centred trajectories.
+  an.kg_denominator = double(an.X.cast<double>().squaredNorm());
+  const uint32_t kmax = uint32_t(an.pca.basis.cols());
+
+  Progress(options, 0.2, "decimation");
+  DecimationOptions dopt;
+  dopt.queue_fraction = options.queue_fraction;
+  dopt.min_angle = options.min_angle;
+  dopt.max_steps = options.max_levels < 0 ? 12u : uint32_t(options.max_levels);
+  if (dopt.max_steps > 0) {
+    const uint32_t fd = std::min<uint32_t>(kmax, 32);
+    Eigen::MatrixXf feat = an.X * an.pca.basis.leftCols(fd).cast<float>();  // V x fd, col-major
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> feat_rm = feat;
+    std::vector<float> frame0(mesh.frame(0), mesh.frame(0) + size_t(V) * 3);
+    an.decimation = Decimate(V, mesh.triangles, feat_rm.data(), fd, frame0.data(), dopt);
+  }
+  const uint32_t N = an.decimation.steps;
+  an.coarse_orders.resize(N + 1);
+  an.grouping_sections.resize(N + 1);
+  for (uint32_t n = 0; n <= N; ++n) {
+    DecimationMesh m(V, mesh.triangles.data(), mesh.triangle_count());
+    ReplayDecimation(&m, an.decimation, n);
+    an.coarse_orders[n] = TraverseCoarse(m);
+    an.grouping_sections[n] = EncodeGrouping(an.decimation, n);
+  }
+  uint32_t n_min = options.max_levels < 0 ? 0 : std::min<uint32_t>(N, uint32_t(options.max_levels));
+  // An explicit level count is a request for that many levels (as many as decimation gave).
+  if (options.max_levels < 0) n_min = 0;
+  const uint32_t n_lo = options.max_levels < 0 ? 0 : n_min;
+
+  Progress(options, 0.35, "rate-distortion search");
+  Trial best;
+  uint32_t best_n = N;
+  size_t best_bytes = std::numeric_limits<size_t>::max();
+  if (options.rate_control == EncoderOptions::RateControl::kFixed) {
+    double step = options.step > 0 ? options.step : an.bbox_diagonal / 4096.0;
+    if (!RunTrial(an, options.basis_count, step, true, &best)) {
+      return Status::Error(StatusCode::kInvalidArgument, "step too small for the coefficient range");
+    }
+    best_bytes = StreamBytes(an, best, &best_n, n_lo, N);
+  } else {
+    const bool by_max = options.rate_control == EncoderOptions::RateControl::kMaxError;
+    const double target = by_max ? options.max_error * an.bbox_diagonal
+                                 : (options.target_kg / 100.0) * (options.target_kg / 100.0) * an.kg_denominator;
+    auto metric = [&](const Trial& t) { return by_max ? t.max_error : t.error_energy; };
+    // Truncation error of K vectors: the energy PCA leaves out.
+    std::vector<double> tail(kmax + 1, 0.0);
+    double captured = 0;
+    for (uint32_t k = 0; k <= kmax; ++k) {
+      tail[k] = std::max(0.0, an.kg_denominator - captured);
+      if (k < kmax) captured += an.pca.energy(k);
+    }
+    // For a given K, the largest step meeting the target (error grows with the step).
+    auto solve_step = [&](uint32_t K, Trial* out) -> bool {
+      double budget = by_max ? target : target - tail[K];
+      if (!(budget > 0)) return false;
+      double step = by_max ? target * 0.5 : std::sqrt(12.0 * budget / (1.5 * double(V) * double(K)));
+      double lo = 0, hi = 0;  // lo: a step that meets the target; hi: one that does not
+      Trial t;
+      bool have = false;
+      for (int it = 0; it < 12; ++it) {
+        if (!RunTrial(an, K, step, by_max, &t)) {
+          lo = step;  // step so small that coefficients overflow: go up
+          step *= 2;
+          continue;
+        }
+        double e = metric(t);
+        if (e <= target) {
+          lo = step;
+          *out = t;
+          have = true;
+          if (e >= 0.97 * target) break;
+        } else {
+          hi = step;
+        }
+        double base = by_max ? 0.0 : tail[K];
+        double ratio = (target - base) / std::max(e - base, 1e-300);
+        double next = step * std::sqrt(std::max(ratio, 1e-6)) * (e <= target ? 0.995 : 0.99);
+        if (by_max) next = step * std::max(std::min(target / std::max(e, 1e-300), 4.0), 0.25) * 0.99;
+        if (hi > 0 && next >= hi) next = lo > 0 ? std::sqrt(lo * hi) : hi * 0.7;
+        if (lo > 0 && next <= lo) next = hi > 0 ? std::sqrt(lo * hi) : lo * 1.3;
+        step = next;
+      }
+      return have;
+    };
+    uint32_t k_start = 1;
+    if (!by_max) {
+      while (k_start < kmax && tail[k_start] > 0.85 * target) ++k_start;
+    } else {
+      k_start = std::min<uint32_t>(kmax, 4);
+    }
+    // Walk K upward from the smallest feasible size; stop after two sizes worse than the
+    // best. The level count is optimised for each K.
+    uint32_t worse = 0;
+    uint32_t K = k_start;
+    uint32_t stride = std::max<uint32_t>(1, k_start / 8);
+    while (K <= kmax) {
+      Trial t;
+      if (solve_step(K, &t)) {
+        uint32_t n_choice = N;
+        size_t bytes = StreamBytes(an, t, &n_choice, n_lo, N);
+        if (bytes < best_bytes) {
+          best_bytes = bytes;
+          best = std::move(t);
+          best_n = n_choice;
+          worse = 0;
+        } else if (++worse >= 2) {
+          break;
+        }
+      }
+      Progress(options, 0.35 + 0.6 * double(K - k_start + 1) / double(kmax - k_start + 1), "rate-distortion search");
+      K += stride;
+    }
+    if (!best.valid) {
+      return Status::Error(StatusCode::kUnsupported, "no basis size and step meet the requested error");
+    }
+  }
+
+  Progress(options, 0.95, "writing");
+  const uint32_t n = best_n;
+  StreamHeader h;
+  h.vertex_count = V;
+  h.triangle_count = mesh.triangle_count();
+  h.frame_count = F;
+  h.basis_count = best.K;
+  h.level_count = n;
+  h.step = float(best.step);
+  // The decoder multiplies by the float step: code with exactly that value.
+  if (double(h.step) != best.step) {
+    Trial exact;
+    RunTrial(an, best.K, double(h.step), true, &exact);
+    best = std::move(exact);
+  }
+  for (uint32_t s = 1; s <= n; ++s) h.level_vertex_counts.push_back(uint32_t(an.decimation.levels[s - 1].vertices.size()));
+  CoefficientSections cs = EncodeCoefficients(an, best, n, true);
+  result->sections.clear();
+  result->sections.push_back({SectionKind::kHeader, 0, WriteHeaderSection(h)});
+  result->sections.push_back({SectionKind::kBasis, 0, FrameSection(kSectionBasis, 0, EncodeBasisPayload(best.basis))});
+  result->sections.push_back({SectionKind::kGrouping, 0, an.grouping_sections[n]});
+  result->sections.push_back({SectionKind::kCoarse, 0, cs.coarse});
+  for (uint32_t s = n; s >= 1; --s) result->sections.push_back({SectionKind::kLevel, s, cs.levels[s - 1]});
+
+  EncodeStats& stats = result->stats;
+  stats = EncodeStats{};
+  stats.basis_count = best.K;
+  stats.level_count = n;
+  stats.step = double(h.step);
+  stats.kg_error = an.kg_denominator > 0 ? 100.0 * std::sqrt(best.error_energy / an.kg_denominator) : 0.0;
+  stats.bbox_diagonal = an.bbox_diagonal;
+  stats.max_error = an.bbox_diagonal > 0 ? best.max_error / an.bbox_diagonal : 0.0;
+  stats.level_vertex_counts = h.level_vertex_counts;
+  stats.coarse_vertex_count = uint32_t(an.coarse_orders[n].size());
+  stats.header_bytes = result->sections[0].bytes.size();
+  stats.basis_bytes = result->sections[1].bytes.size();
+  stats.grouping_bytes = result->sections[2].bytes.size();
+  stats.coarse_bytes = result->sections[3].bytes.size();
+  for (uint32_t s = 1; s <= n; ++s) stats.level_bytes.push_back(cs.levels[s - 1].size());
+  uint64_t count = 0;
+  for (const auto& kv : cs.histogram) count += kv.second;
+  for (const auto& kv : cs.histogram) {
+    double p = double(kv.second) / double(count);
+    stats.residual_entropy_bits -= double(kv.second) * std::log2(p);
+  }
+  stats.residual_coded_bits = 8.0 * double(cs.total() - 6 * (n + 1));
+  stats.encode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  Progress(options, 1.0, "done");
+  return Status::Ok();
+}
+
+std::vector<uint8_t> PackContainer(const DynamicMesh& mesh, const EncodeResult& result) {
+  ByteWriter w;
+  for (char c : std::string("MPKC")) w.U8(uint8_t(c));
+  w.U32(1);
+  w.U32(mesh.vertex_count);
+  w.U32(mesh.triangle_count());
+  w.U32(uint32_t(result.sections.size()));
+  for (const auto& s : result.sections) w.U32(uint32_t(s.bytes.size()));
+  for (uint32_t i : mesh.triangles) w.U32(i);
+  for (const auto& s : result.sections) w.Append(s.bytes);
+  return std::move(w.bytes);
+}
+
+namespace {
+Status FromDecoder(mpk_decoder* d, uint32_t V, uint32_t F, int levels, DynamicMesh* out) {
+  out->vertex_count = V;
+  out->frame_count = F;
+  size_t count = 0;
+  mpk_decoder_get_triangles(d, nullptr, 0, &count);
+  out->triangles.resize(count * 3);
+  mpk_result r = mpk_decoder_get_triangles(d, out->triangles.data(), count, &count);
+  if (r != MPK_OK) return Status::Error(StatusCode::kCorrupt, mpk_result_string(r));
+  out->positions.resize(size_t(V) * F * 3);
+  for (uint32_t f = 0; f < F; ++f) {
+    r = mpk_decoder_get_positions(d, f, out->frame(f), 3);
+    if (r != MPK_OK) return Status::Error(StatusCode::kCorrupt, mpk_result_string(r));
+  }
+  (void)levels;
+  return Status::Ok();
+}
+
+Status DecoderError(mpk_result r, const mpk_decoder* d, const std::string& where) {
+  std::string detail = d ? mpk_decoder_last_message(d) : "";
+  return Status::Error(StatusCode::kCorrupt, where + ": " + mpk_result_string(r) + (detail.empty() ? "" : " (" + detail + ")"));
+}
+}  // namespace
+
+Status DecodeSections(const std::vector<EncodedSection>& sections, const std::vector<uint32_t>& triangles,
+                      uint32_t vertex_count, DynamicMesh* out, int levels) {
+  if (sections.empty()) return Status::Error(StatusCode::kInvalidArgument, "no sections");
+  mpk_info info;
+  mpk_result r = mpk_read_header(sections[0].bytes.data(), sections[0].bytes.size(), &info);
+  if (r != MPK_OK) return DecoderError(r, nullptr, "header");
+  if (info.vertex_count != vertex_count) {
+    return Status::Error(StatusCode::kCorrupt, "header vertex count " + std::to_string(info.vertex_count) +
+                                                   " differs from the mesh's " + std::to_string(vertex_count));
+  }
+  mpk_decoder* d = nullptr;
+  r = mpk_decoder_create(sections[0].bytes.data(), sections[0].bytes.size(), triangles.data(), triangles.size(), &d);
+  if (r != MPK_OK) return DecoderError(r, nullptr, "header");
+  std::unique_ptr<mpk_decoder, void (*)(mpk_decoder*)> guard(d, mpk_decoder_destroy);
+  size_t wanted = levels < 0 ? sections.size() : std::min(sections.size(), size_t(4 + levels));
+  for (size_t i = 1; i < wanted; ++i) {
+    r = mpk_decoder_add_section(d, sections[i].bytes.data(), sections[i].bytes.size());
+    if (r != MPK_OK) return DecoderError(r, d, "section " + std::to_string(i));
+  }
+  return FromDecoder(d, info.vertex_count, info.frame_count, levels, out);
+}
+
+Status DecodeContainer(const std::vector<uint8_t>& bytes, DynamicMesh* out, int levels) {
+  // Validate the whole container with the C decoder first (the untrusted-input path), then
+  // decode the requested prefix of its sections.
+  mpk_decoder* d = nullptr;
+  mpk_result r = mpk_decode_container(bytes.data(), bytes.size(), &d);
+  if (r != MPK_OK) return DecoderError(r, nullptr, "container");
+  mpk_info info;
+  mpk_decoder_get_info(d, &info);
+  mpk_decoder_destroy(d);
+  ByteReader in(bytes.data(), bytes.size());
+  in.Skip(8);
+  uint32_t V, T, count;
+  in.U32(&V);
+  in.U32(&T);
+  in.U32(&count);
+  std::vector<uint32_t> sizes(count);
+  for (auto& s : sizes) in.U32(&s);
+  std::vector<uint32_t> triangles(size_t(T) * 3);
+  for (auto& i : triangles) in.U32(&i);
+  std::vector<EncodedSection> sections(count);
+  for (uint32_t i = 0; i < count; ++i) {
+    sections[i].kind = SectionKind(in.Current()[0]);
+    sections[i].bytes.assign(in.Current(), in.Current() + sizes[i]);
+    in.Skip(sizes[i]);
+  }
+  return DecodeSections(sections, triangles, V, out, levels);
+}
+
+}  // namespace morphpack
