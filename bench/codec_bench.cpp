@@ -142,6 +142,10 @@ int main(int argc, char** argv) {
                   each.empty() ? "-" : each.c_str(), bp(total + size_t(conn > 0 ? conn : 0)), er.kg_error, er.max_error,
                   er.rms_surface, s.encode_seconds, t_dec, PeakRssMiB(),
                   s.residual_entropy_bits > 0 ? s.residual_coded_bits / s.residual_entropy_bits : 0.0);
+      std::string counts;
+      for (uint32_t c : s.level_vertex_counts) counts += " " + std::to_string(c);
+      std::fprintf(stderr, "  %s: coarse %u vertices; removed per level 1..n:%s\n", name.c_str(), s.coarse_vertex_count,
+                   counts.c_str());
       std::fflush(stdout);
     }
     (void)t_read;

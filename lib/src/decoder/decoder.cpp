@@ -32,6 +32,8 @@ struct mpk_decoder {
   std::vector<int32_t> q;         // V x K quantized coefficients, current best
   std::vector<int32_t> residual;  // V x K decoded residuals (zero where not yet refined)
   uint32_t refined = 0;
+  // The residual context model carries over from COARSE through the LEVEL sections.
+  std::unique_ptr<CoefficientModel> model;
 
   uint32_t K() const { return header.basis_count; }
   uint32_t V() const { return header.vertex_count; }
@@ -113,7 +115,8 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
   const uint32_t K = d->K();
   std::vector<int32_t> q(size_t(d->V()) * K, 0), res(size_t(d->V()) * K, 0);
   RangeDecoder dec(s.payload, s.payload_size);
-  CoefficientModel model(K);
+  auto model_ptr = std::make_unique<CoefficientModel>(K);
+  CoefficientModel& model = *model_ptr;
   std::vector<int64_t> pred(K);
   const int32_t* refs[3];
   for (const CoarseStep& step : d->coarse_order) {
@@ -138,6 +141,7 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
                 dec.Failed() ? "COARSE: range-coded data ends early" : "COARSE: bytes left after the last vertex");
   }
   PredictUnrefined(d->header.level_count, d->levels, K, &q);
+  d->model = std::move(model_ptr);
   d->q = std::move(q);
   d->residual = std::move(res);
   d->refined = 0;
@@ -154,7 +158,8 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
   std::vector<int32_t> q = d->q, res = d->residual;
   const LevelRecord& rec = d->levels[step - 1];
   RangeDecoder dec(s.payload, s.payload_size);
-  CoefficientModel model(K);
+  auto model_ptr = std::make_unique<CoefficientModel>(*d->model);
+  CoefficientModel& model = *model_ptr;
   std::vector<int64_t> pred(K);
   std::vector<const int32_t*> refs;
   const int kind = step == 1 ? kResidualFinest : kResidualLevel;
@@ -185,6 +190,7 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
                 "LEVEL " + std::to_string(step) + (dec.Failed() ? ": range-coded data ends early" : ": bytes left after the last vertex"));
   }
   if (step > 1) PredictUnrefined(step - 1, d->levels, K, &q);
+  d->model = std::move(model_ptr);
   d->q = std::move(q);
   d->residual = std::move(res);
   d->refined++;

@@ -178,10 +178,12 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
   std::vector<int32_t> res(t.q.size(), 0);
   std::vector<int64_t> pred(K);
   std::vector<int32_t> r(K);
+  // One context model runs through COARSE and every LEVEL section in stream order (spec
+  // A.8.4): small levels do not pay to learn their statistics again.
+  CoefficientModel model(K);
   {
     std::vector<uint8_t> payload;
     RangeEncoder enc(&payload);
-    CoefficientModel model(K);
     const int32_t* refs[3];
     for (const CoarseStep& s : an.coarse_orders[n]) {
       PredictCoarse(s, t.q.data(), K, pred.data());
@@ -202,7 +204,6 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
     const LevelRecord& rec = an.decimation.levels[step - 1];
     std::vector<uint8_t> payload;
     RangeEncoder enc(&payload);
-    CoefficientModel model(K);
     const int kind = step == 1 ? kResidualFinest : kResidualLevel;
     for (size_t i = 0; i < rec.vertices.size(); ++i) {
       const uint32_t v = rec.vertices[i];
