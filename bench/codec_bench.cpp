@@ -4,6 +4,7 @@
 //   codec_bench [--kg E]... [--frames A:B] [--levels N] [--fixed K:STEP] [--json] SEQUENCE_DIR...
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -33,7 +34,7 @@ double Now() {
 int Usage() {
   std::fprintf(stderr,
                "usage: codec_bench [--kg E]... [--max-error D] [--frames A:B] [--levels N] [--fixed K:STEP]\n"
-               "                   [--surface] SEQUENCE_DIR...\n");
+               "                   [--offset R] [--basis-scale G] [--surface] SEQUENCE_DIR...\n");
   return 2;
 }
 
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
   uint32_t fixed_k = 0;
   double fixed_step = 0, max_error = 0;
   bool surface = false;
+  double offset = 0.5, basis_scale = 1.0;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--kg" && i + 1 < argc) {
@@ -59,6 +61,10 @@ int main(int argc, char** argv) {
       levels = std::atoi(argv[++i]);
     } else if (a == "--fixed" && i + 1 < argc) {
       if (std::sscanf(argv[++i], "%u:%lf", &fixed_k, &fixed_step) != 2) return Usage();
+    } else if (a == "--offset" && i + 1 < argc) {
+      offset = std::atof(argv[++i]);
+    } else if (a == "--basis-scale" && i + 1 < argc) {
+      basis_scale = std::atof(argv[++i]);
     } else if (a == "--surface") {
       surface = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -69,9 +75,9 @@ int main(int argc, char** argv) {
   }
   if (inputs.empty()) return Usage();
   if (kgs.empty() && max_error == 0 && fixed_k == 0) kgs.push_back(0.1428);
-  std::printf("%-16s %6s %5s %4s %3s %3s %8s | %7s %7s %7s %7s %7s %s | %7s %9s %8s %7s %7s %7s %6s %6s\n", "sequence",
+  std::printf("%-16s %6s %5s %4s %3s %3s %8s | %7s %7s %7s %7s %7s %s | %7s %9s %8s %7s %7s %7s %7s %6s %6s\n", "sequence",
               "V", "F", "K", "n", "lv", "step", "bpfv", "basis", "group", "coarse", "levels", "(each level, coarse->fine)",
-              "+conn", "KG", "maxerr", "rms", "enc_s", "dec_s", "MiB", "H/bits");
+              "+conn", "KG", "maxerr", "rms", "enc_s", "dec_s", "dec+pos", "MiB", "H/bits");
   for (const std::string& dir : inputs) {
     DynamicMesh mesh;
     double t0 = Now();
@@ -107,13 +113,34 @@ int main(int argc, char** argv) {
       o.max_levels = levels;
       runs.push_back(o);
     }
-    for (const EncoderOptions& o : runs) {
+    for (EncoderOptions& o : runs) {
+      o.rounding_offset = offset;
+      o.basis_step_scale = basis_scale;
       EncodeResult res;
       st = Encode(mesh, o, &res);
       if (!st.ok()) {
         std::fprintf(stderr, "codec_bench: %s: %s\n", name.c_str(), st.message.c_str());
         return 1;
       }
+      // What a GPU loader calls: sections to basis + coefficients (median of 5 runs).
+      std::vector<double> gpu_times;
+      for (int rep = 0; rep < 5; ++rep) {
+        double tg = Now();
+        mpk_decoder* dec = nullptr;
+        mpk_decoder_create(res.sections[0].bytes.data(), res.sections[0].bytes.size(), mesh.triangles.data(),
+                           mesh.triangles.size(), &dec);
+        for (size_t i = 1; i < res.sections.size(); ++i) {
+          mpk_decoder_add_section(dec, res.sections[i].bytes.data(), res.sections[i].bytes.size());
+        }
+        std::vector<float> mean(3 * size_t(mesh.frame_count)), basis(mean.size() * res.stats.basis_count),
+            coef(size_t(mesh.vertex_count) * res.stats.basis_count);
+        mpk_decoder_get_basis(dec, mean.data(), basis.data());
+        mpk_decoder_get_coefficients(dec, coef.data(), res.stats.basis_count);
+        mpk_decoder_destroy(dec);
+        gpu_times.push_back(Now() - tg);
+      }
+      std::sort(gpu_times.begin(), gpu_times.end());
+      const double t_gpu = gpu_times[2];
       double t1 = Now();
       DynamicMesh decoded;
       st = DecodeSections(res.sections, mesh.triangles, mesh.vertex_count, &decoded);
@@ -136,11 +163,11 @@ int main(int argc, char** argv) {
         each += buf;
       }
       size_t total = s.total_bytes();
-      std::printf("%-16s %6u %5u %4u %3u %3d %8.4g | %7.4f %7.4f %7.4f %7.4f %7.4f %s | %7.4f %9.5f %8.5f %7.4g %7.2f %7.3f %6.1f %6.3f\n",
+      std::printf("%-16s %6u %5u %4u %3u %3d %8.4g | %7.4f %7.4f %7.4f %7.4f %7.4f %s | %7.4f %9.5f %8.5f %7.4g %7.2f %7.3f %7.3f %6.1f %6.3f\n",
                   name.c_str(), mesh.vertex_count, mesh.frame_count, s.basis_count, s.level_count, o.max_levels, s.step,
                   bp(total), bp(s.basis_bytes), bp(s.grouping_bytes), bp(s.coarse_bytes), bp(level_total),
                   each.empty() ? "-" : each.c_str(), bp(total + size_t(conn > 0 ? conn : 0)), er.kg_error, er.max_error,
-                  er.rms_surface, s.encode_seconds, t_dec, PeakRssMiB(),
+                  er.rms_surface, s.encode_seconds, t_gpu, t_dec, PeakRssMiB(),
                   s.residual_entropy_bits > 0 ? s.residual_coded_bits / s.residual_entropy_bits : 0.0);
       std::string counts;
       for (uint32_t c : s.level_vertex_counts) counts += " " + std::to_string(c);

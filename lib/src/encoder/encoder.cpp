@@ -30,11 +30,6 @@ size_t EncodeStats::total_bytes() const {
 
 namespace {
 
-// Ratio of a basis vector's quantization step to Delta / sqrt(energy): the step that
-// balances basis and coefficient error per bit (spec rationale R.2). Measured best on the
-// shared data sets among 0.5, 0.7, 1, 1.4, 2.
-constexpr double kBasisStepScale = 1.0;
-
 // Everything that depends on the input alone, computed once.
 struct Analysis {
   uint32_t V = 0, F = 0;
@@ -53,10 +48,19 @@ struct Trial {
   uint32_t K = 0;
   double step = 0;
   QuantizedBasis basis;
-  std::vector<int32_t> q;  // V x K
-  double error_energy = 0;
-  double max_error = 0;  // absolute
+  std::vector<double> x;     // V x K least-squares coefficients in units of the step
+  Eigen::MatrixXd gram;      // B^T B of the decoded basis, in position units squared
+  double base_error = 0;     // ||X + 1 d^T - C* B^T||^2: what no coefficient precision removes
   bool valid = false;
+};
+
+// A trial quantized and coded for one level count.
+struct Coded {
+  uint32_t levels = 0;
+  std::vector<int32_t> q;    // V x K
+  double error_energy = 0;   // base + quantization error
+  double max_error = 0;      // absolute, when measured
+  size_t bytes = 0;          // whole stream
 };
 
 void Progress(const EncoderOptions& o, double f, const char* phase) {
@@ -67,8 +71,11 @@ int32_t RoundToInt(double x) { return int32_t(std::llround(x)); }
 
 // Quantizes mean and basis (spec A.5) and fits and quantizes the coefficients against the
 // decoded basis (closed loop: coefficients see exactly what the decoder will have).
-bool RunTrial(const Analysis& an, uint32_t K, double step, bool want_max, Trial* t) {
+bool RunTrial(const Analysis& an, uint32_t K, double step, double basis_scale, Trial* t) {
   const uint32_t V = an.V, D = 3 * an.F;
+  // The decoder multiplies by the float step of the header: search over float steps only.
+  step = double(float(step));
+  if (!(step > 0) || !std::isfinite(step)) return false;
   t->K = K;
   t->step = step;
   t->valid = false;
@@ -91,10 +98,10 @@ bool RunTrial(const Analysis& an, uint32_t K, double step, bool want_max, Trial*
     for (uint32_t j = 0; j < D; ++j) q[j] = RoundToInt(values[j] / double(sf));
     qb.orders[i] = ChooseBasisOrder(q, an.F);
   };
-  quantize_vector(0, an.pca.mean.data(), kBasisStepScale * step / std::sqrt(double(V)));
+  quantize_vector(0, an.pca.mean.data(), basis_scale * step / std::sqrt(double(V)));
   for (uint32_t k = 0; k < K; ++k) {
     double energy = std::max(an.pca.energy(k), 1e-300);
-    quantize_vector(k + 1, an.pca.basis.col(k).data(), kBasisStepScale * step / std::sqrt(energy));
+    quantize_vector(k + 1, an.pca.basis.col(k).data(), basis_scale * step / std::sqrt(energy));
   }
   std::vector<float> mean_hat, basis_hat;
   DequantizeBasis(qb, &mean_hat, &basis_hat);
@@ -113,49 +120,75 @@ bool RunTrial(const Analysis& an, uint32_t K, double step, bool want_max, Trial*
   Eigen::RowVectorXf dB = d.transpose() * B;
   P.rowwise() += dB;
   Eigen::MatrixXd C = ldlt.solve(P.cast<double>().transpose());  // K x V
-  t->q.resize(size_t(V) * K);
+  t->x.resize(size_t(V) * K);
   for (uint32_t v = 0; v < V; ++v) {
     for (uint32_t k = 0; k < K; ++k) {
       double x = C(k, v) / step;
-      if (!(std::fabs(x) < double(kMaxQuantized))) return false;
-      t->q[size_t(v) * K + k] = RoundToInt(x);
+      if (!(std::fabs(x) < double(kMaxQuantized) * 0.5)) return false;
+      t->x[size_t(v) * K + k] = x;
     }
   }
-  // Exact error of the decoded result, blockwise: || X + 1 d^T - Q step B^T ||^2.
-  double energy = 0, max_sq = 0;
+  t->gram = G;
+  // Error of the unquantized fit, blockwise: || X + 1 d^T - C* B^T ||^2. The quantization
+  // error adds to it exactly as (x - q)^T G (x - q) step^2 per vertex, since the fit's
+  // residual is orthogonal to the basis.
+  double energy = 0;
   constexpr uint32_t kBlock = 512;
-  Eigen::MatrixXf Qb;
-  Eigen::MatrixXf Bt = (B * float(step)).transpose();  // K x D
+  Eigen::MatrixXf Cb;
+  Eigen::MatrixXf Bt = B.transpose();  // K x D
   for (uint32_t r = 0; r < V; r += kBlock) {
     uint32_t n = std::min(kBlock, V - r);
-    Qb.resize(n, K);
+    Cb.resize(n, K);
     for (uint32_t i = 0; i < n; ++i) {
-      for (uint32_t k = 0; k < K; ++k) Qb(i, k) = float(t->q[size_t(r + i) * K + k]);
+      for (uint32_t k = 0; k < K; ++k) Cb(i, k) = float(C(k, r + i));
     }
-    Eigen::MatrixXf rec = Qb * Bt;  // n x D
+    Eigen::MatrixXf rec = Cb * Bt;  // n x D
     for (uint32_t i = 0; i < n; ++i) {
       const float* x = an.X.row(r + i).data();
       for (uint32_t j = 0; j < D; ++j) {
         double e = double(x[j]) + double(d(j)) - double(rec(i, j));
         energy += e * e;
       }
-      if (want_max) {
-        for (uint32_t f = 0; f < an.F; ++f) {
-          double sq = 0;
-          for (uint32_t a = 0; a < 3; ++a) {
-            uint32_t j = a * an.F + f;
-            double e = double(x[j]) + double(d(j)) - double(rec(i, j));
-            sq += e * e;
-          }
-          max_sq = std::max(max_sq, sq);
+    }
+  }
+  t->base_error = energy;
+  t->valid = true;
+  return true;
+}
+
+// Maximum vertex error of the decoded result (absolute), by reconstruction.
+double MaxError(const Analysis& an, const Trial& t, const std::vector<int32_t>& q) {
+  const uint32_t V = an.V, D = 3 * an.F, K = t.K;
+  std::vector<float> mean_hat, basis_hat;
+  DequantizeBasis(t.basis, &mean_hat, &basis_hat);
+  Eigen::MatrixXf Bt(K, D);
+  for (uint32_t k = 0; k < K; ++k) {
+    for (uint32_t j = 0; j < D; ++j) Bt(k, j) = basis_hat[size_t(k) * D + j] * float(t.step);
+  }
+  double max_sq = 0;
+  constexpr uint32_t kBlock = 512;
+  Eigen::MatrixXf Qb;
+  for (uint32_t r = 0; r < V; r += kBlock) {
+    uint32_t n = std::min(kBlock, V - r);
+    Qb.resize(n, K);
+    for (uint32_t i = 0; i < n; ++i) {
+      for (uint32_t k = 0; k < K; ++k) Qb(i, k) = float(q[size_t(r + i) * K + k]);
+    }
+    Eigen::MatrixXf rec = Qb * Bt;
+    for (uint32_t i = 0; i < n; ++i) {
+      const float* x = an.X.row(r + i).data();
+      for (uint32_t f = 0; f < an.F; ++f) {
+        double sq = 0;
+        for (uint32_t a = 0; a < 3; ++a) {
+          uint32_t j = a * an.F + f;
+          double e = double(x[j]) + an.pca.mean(j) - double(mean_hat[j]) - double(rec(i, j));
+          sq += e * e;
         }
+        max_sq = std::max(max_sq, sq);
       }
     }
   }
-  t->error_energy = energy;
-  t->max_error = std::sqrt(max_sq);
-  t->valid = true;
-  return true;
+  return std::sqrt(max_sq);
 }
 
 struct CoefficientSections {
@@ -172,10 +205,31 @@ struct CoefficientSections {
 
 // Codes the quantized coefficients for n levels (spec A.7, A.8). Residuals are exact
 // integer differences from the decoder's own predictions, so nothing drifts.
-CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint32_t n, bool want_histogram) {
+//
+// Quantization happens here, in coding order (closed loop): the residual of x - prediction
+// is rounded with the dead-zone offset, so q = prediction + residual is what the decoder
+// rebuilds, and later predictions see exactly those values.
+CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint32_t n, double offset,
+                                       bool want_histogram, std::vector<int32_t>* q_out) {
   const uint32_t K = t.K;
   CoefficientSections out;
-  std::vector<int32_t> res(t.q.size(), 0);
+  std::vector<int32_t>& q = *q_out;
+  q.assign(t.x.size(), 0);
+  std::vector<int32_t> res(t.x.size(), 0);
+  auto quantize = [&](uint32_t v, const int64_t* prediction, int32_t* rv) {
+    const double* xv = t.x.data() + size_t(v) * K;
+    int32_t* qv = q.data() + size_t(v) * K;
+    for (uint32_t k = 0; k < K; ++k) {
+      double r = xv[k] - double(prediction[k]);
+      double m = std::floor(std::fabs(r) + offset);
+      int64_t ri = int64_t(r < 0 ? -m : m);
+      int64_t value = prediction[k] + ri;
+      // Keep the decoder's bound (spec A.8): clamp the rare overflowing prediction.
+      value = std::max<int64_t>(-kMaxQuantized, std::min<int64_t>(kMaxQuantized, value));
+      qv[k] = int32_t(value);
+      rv[k] = int32_t(value - prediction[k]);
+    }
+  };
   std::vector<int64_t> pred(K);
   std::vector<int32_t> r(K);
   // One context model runs through COARSE and every LEVEL section in stream order (spec
@@ -186,9 +240,9 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
     RangeEncoder enc(&payload);
     const int32_t* refs[3];
     for (const CoarseStep& s : an.coarse_orders[n]) {
-      PredictCoarse(s, t.q.data(), K, pred.data());
+      PredictCoarse(s, q.data(), K, pred.data());
       int32_t* rv = res.data() + size_t(s.vertex) * K;
-      for (uint32_t k = 0; k < K; ++k) rv[k] = int32_t(t.q[size_t(s.vertex) * K + k] - pred[k]);
+      quantize(s.vertex, pred.data(), rv);
       int nref = CoarseRefs(s, res.data(), K, refs);
       model.Encode(&enc, kResidualCoarse, rv, refs, nref);
       if (want_histogram) {
@@ -209,9 +263,9 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
       const uint32_t v = rec.vertices[i];
       const uint32_t* link = rec.links.data() + rec.link_offsets[i];
       const uint32_t m = rec.link_offsets[i + 1] - rec.link_offsets[i];
-      PredictAverage(link, m, t.q.data(), K, pred.data());
+      PredictAverage(link, m, q.data(), K, pred.data());
       int32_t* rv = res.data() + size_t(v) * K;
-      for (uint32_t k = 0; k < K; ++k) rv[k] = int32_t(t.q[size_t(v) * K + k] - pred[k]);
+      quantize(v, pred.data(), rv);
       refs.resize(m);
       for (uint32_t j = 0; j < m; ++j) refs[j] = res.data() + size_t(link[j]) * K;
       model.Encode(&enc, kind, rv, refs.data(), int(m));
@@ -238,17 +292,39 @@ std::vector<uint8_t> EncodeGrouping(const DecimationResult& dec, uint32_t n) {
 
 size_t HeaderBytes(uint32_t n) { return 34 + 4 * size_t(n); }
 
-// Bytes of the whole stream for a trial, choosing the level count with the fewest.
-size_t StreamBytes(const Analysis& an, const Trial& t, uint32_t* best_n, uint32_t n_min, uint32_t n_max) {
-  size_t basis = FrameSection(kSectionBasis, 0, EncodeBasisPayload(t.basis)).size();
-  size_t best = std::numeric_limits<size_t>::max();
-  for (uint32_t n = n_min; n <= n_max; ++n) {
-    size_t total = HeaderBytes(n) + basis + an.grouping_sections[n].size() + EncodeCoefficients(an, t, n, false).total();
-    if (total < best) {
-      best = total;
-      *best_n = n;
+double QuantizationError(const Trial& t, const std::vector<int32_t>& q) {
+  const uint32_t K = t.K;
+  const size_t V = q.size() / std::max<uint32_t>(K, 1);
+  double sum = 0;
+  std::vector<double> delta(K);
+  for (size_t v = 0; v < V; ++v) {
+    for (uint32_t k = 0; k < K; ++k) delta[k] = t.x[v * K + k] - double(q[v * K + k]);
+    for (uint32_t a = 0; a < K; ++a) {
+      double row = 0;
+      for (uint32_t b = 0; b < K; ++b) row += t.gram(a, b) * delta[b];
+      sum += delta[a] * row;
     }
   }
+  return sum * t.step * t.step;
+}
+
+// Codes a trial for every level count in [n_lo, n_hi] and keeps the smallest stream.
+Coded CodeTrial(const Analysis& an, const Trial& t, uint32_t n_lo, uint32_t n_hi, double offset, bool want_max) {
+  size_t basis = FrameSection(kSectionBasis, 0, EncodeBasisPayload(t.basis)).size();
+  Coded best;
+  best.bytes = std::numeric_limits<size_t>::max();
+  std::vector<int32_t> q;
+  for (uint32_t n = n_lo; n <= n_hi; ++n) {
+    size_t total = HeaderBytes(n) + basis + an.grouping_sections[n].size() +
+                   EncodeCoefficients(an, t, n, offset, false, &q).total();
+    if (total < best.bytes) {
+      best.bytes = total;
+      best.levels = n;
+      best.q = q;
+    }
+  }
+  best.error_energy = t.base_error + QuantizationError(t, best.q);
+  if (want_max) best.max_error = MaxError(an, t, best.q);
   return best;
 }
 
@@ -359,26 +435,28 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
     an.coarse_orders[n] = TraverseCoarse(m);
     an.grouping_sections[n] = EncodeGrouping(an.decimation, n);
   }
-  uint32_t n_min = options.max_levels < 0 ? 0 : std::min<uint32_t>(N, uint32_t(options.max_levels));
-  // An explicit level count is a request for that many levels (as many as decimation gave).
-  if (options.max_levels < 0) n_min = 0;
-  const uint32_t n_lo = options.max_levels < 0 ? 0 : n_min;
+  // -1: the encoder picks the level count; N: exactly min(N, what decimation produced).
+  const uint32_t n_lo = options.max_levels < 0 ? 0 : N;
+  const double offset = options.rounding_offset;
+  if (!(offset > 0.0 && offset <= 0.5)) {
+    return Status::Error(StatusCode::kInvalidArgument, "rounding offset must be in (0, 0.5]");
+  }
 
   Progress(options, 0.35, "rate-distortion search");
   Trial best;
-  uint32_t best_n = N;
-  size_t best_bytes = std::numeric_limits<size_t>::max();
+  Coded best_coded;
+  best_coded.bytes = std::numeric_limits<size_t>::max();
   if (options.rate_control == EncoderOptions::RateControl::kFixed) {
     double step = options.step > 0 ? options.step : an.bbox_diagonal / 4096.0;
-    if (!RunTrial(an, options.basis_count, step, true, &best)) {
+    if (!RunTrial(an, options.basis_count, step, options.basis_step_scale, &best)) {
       return Status::Error(StatusCode::kInvalidArgument, "step too small for the coefficient range");
     }
-    best_bytes = StreamBytes(an, best, &best_n, n_lo, N);
+    best_coded = CodeTrial(an, best, n_lo, N, offset, true);
   } else {
     const bool by_max = options.rate_control == EncoderOptions::RateControl::kMaxError;
     const double target = by_max ? options.max_error * an.bbox_diagonal
                                  : (options.target_kg / 100.0) * (options.target_kg / 100.0) * an.kg_denominator;
-    auto metric = [&](const Trial& t) { return by_max ? t.max_error : t.error_energy; };
+    auto metric = [&](const Coded& c) { return by_max ? c.max_error : c.error_energy; };
     // Truncation error of K vectors: the energy PCA leaves out.
     std::vector<double> tail(kmax + 1, 0.0);
     double captured = 0;
@@ -386,32 +464,37 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
       tail[k] = std::max(0.0, an.kg_denominator - captured);
       if (k < kmax) captured += an.pca.energy(k);
     }
-    // For a given K, the largest step meeting the target (error grows with the step).
-    auto solve_step = [&](uint32_t K, Trial* out) -> bool {
+    // For a given K, the largest step whose coded result meets the target (the error grows
+    // with the step): a secant search on the error model tail + a step^2, kept bracketed.
+    auto solve_step = [&](uint32_t K, Trial* out_trial, Coded* out_coded) -> bool {
       double budget = by_max ? target : target - tail[K];
       if (!(budget > 0)) return false;
       double step = by_max ? target * 0.5 : std::sqrt(12.0 * budget / (1.5 * double(V) * double(K)));
       double lo = 0, hi = 0;  // lo: a step that meets the target; hi: one that does not
-      Trial t;
       bool have = false;
-      for (int it = 0; it < 12; ++it) {
-        if (!RunTrial(an, K, step, by_max, &t)) {
-          lo = step;  // step so small that coefficients overflow: go up
+      for (int it = 0; it < 14; ++it) {
+        Trial t;
+        if (!RunTrial(an, K, step, options.basis_step_scale, &t)) {
+          lo = step;  // coefficients overflow the quantizer range: go up
           step *= 2;
           continue;
         }
-        double e = metric(t);
+        Coded c = CodeTrial(an, t, n_lo, N, offset, by_max);
+        double e = metric(c);
         if (e <= target) {
           lo = step;
-          *out = t;
+          if (!have || c.bytes < out_coded->bytes) {
+            *out_trial = std::move(t);
+            *out_coded = std::move(c);
+          }
           have = true;
-          if (e >= 0.97 * target) break;
+          if (e >= 0.98 * target) break;
         } else {
           hi = step;
         }
-        double base = by_max ? 0.0 : tail[K];
+        double base = by_max ? 0.0 : std::min(tail[K], 0.9 * e);
         double ratio = (target - base) / std::max(e - base, 1e-300);
-        double next = step * std::sqrt(std::max(ratio, 1e-6)) * (e <= target ? 0.995 : 0.99);
+        double next = step * std::sqrt(std::max(ratio, 1e-6)) * 0.997;
         if (by_max) next = step * std::max(std::min(target / std::max(e, 1e-300), 4.0), 0.25) * 0.99;
         if (hi > 0 && next >= hi) next = lo > 0 ? std::sqrt(lo * hi) : hi * 0.7;
         if (lo > 0 && next <= lo) next = hi > 0 ? std::sqrt(lo * hi) : lo * 1.3;
@@ -432,13 +515,11 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
     uint32_t stride = std::max<uint32_t>(1, k_start / 8);
     while (K <= kmax) {
       Trial t;
-      if (solve_step(K, &t)) {
-        uint32_t n_choice = N;
-        size_t bytes = StreamBytes(an, t, &n_choice, n_lo, N);
-        if (bytes < best_bytes) {
-          best_bytes = bytes;
+      Coded c;
+      if (solve_step(K, &t, &c)) {
+        if (c.bytes < best_coded.bytes) {
           best = std::move(t);
-          best_n = n_choice;
+          best_coded = std::move(c);
           worse = 0;
         } else if (++worse >= 2) {
           break;
@@ -451,9 +532,10 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
       return Status::Error(StatusCode::kUnsupported, "no basis size and step meet the requested error");
     }
   }
+  if (best_coded.max_error == 0) best_coded.max_error = MaxError(an, best, best_coded.q);
 
   Progress(options, 0.95, "writing");
-  const uint32_t n = best_n;
+  const uint32_t n = best_coded.levels;
   StreamHeader h;
   h.vertex_count = V;
   h.triangle_count = mesh.triangle_count();
@@ -461,14 +543,9 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
   h.basis_count = best.K;
   h.level_count = n;
   h.step = float(best.step);
-  // The decoder multiplies by the float step: code with exactly that value.
-  if (double(h.step) != best.step) {
-    Trial exact;
-    RunTrial(an, best.K, double(h.step), true, &exact);
-    best = std::move(exact);
-  }
   for (uint32_t s = 1; s <= n; ++s) h.level_vertex_counts.push_back(uint32_t(an.decimation.levels[s - 1].vertices.size()));
-  CoefficientSections cs = EncodeCoefficients(an, best, n, true);
+  std::vector<int32_t> q;
+  CoefficientSections cs = EncodeCoefficients(an, best, n, offset, true, &q);
   result->sections.clear();
   result->sections.push_back({SectionKind::kHeader, 0, WriteHeaderSection(h)});
   result->sections.push_back({SectionKind::kBasis, 0, FrameSection(kSectionBasis, 0, EncodeBasisPayload(best.basis))});
@@ -481,9 +558,9 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
   stats.basis_count = best.K;
   stats.level_count = n;
   stats.step = double(h.step);
-  stats.kg_error = an.kg_denominator > 0 ? 100.0 * std::sqrt(best.error_energy / an.kg_denominator) : 0.0;
+  stats.kg_error = an.kg_denominator > 0 ? 100.0 * std::sqrt(best_coded.error_energy / an.kg_denominator) : 0.0;
   stats.bbox_diagonal = an.bbox_diagonal;
-  stats.max_error = an.bbox_diagonal > 0 ? best.max_error / an.bbox_diagonal : 0.0;
+  stats.max_error = an.bbox_diagonal > 0 ? best_coded.max_error / an.bbox_diagonal : 0.0;
   stats.level_vertex_counts = h.level_vertex_counts;
   stats.coarse_vertex_count = uint32_t(an.coarse_orders[n].size());
   stats.header_bytes = result->sections[0].bytes.size();

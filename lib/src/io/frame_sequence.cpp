@@ -18,8 +18,6 @@
 //   Counts `V F [E]`, then one vertex per line, then one face per line "n i0 ... in-1" with
 //   0-based indices (anything after the n indices, e.g. a colour, is ignored). `#` starts a
 //   comment. Content after the declared faces is an error (it means the counts are wrong).
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -77,8 +75,8 @@ Status ReadWholeFile(const std::string& path, std::string* out) {
                          path + ": cannot open for reading: " + std::strerror(errno));
   }
   out->clear();
-  struct stat st {};
-  if (fstat(fileno(f), &st) == 0 && st.st_size > 0) out->reserve(size_t(st.st_size));
+  const uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > 0) out->reserve(size_t(size));
   char buf[1 << 16];
   for (;;) {
     size_t n = std::fread(buf, 1, sizeof(buf), f);

@@ -104,7 +104,8 @@ struct SurfaceTree {
   std::vector<int64_t> slot;
   Tree tree;
 
-  void Build(const float* pos, const std::vector<uint32_t>& tris) {
+  // `accelerate`: build CGAL's internal KD-tree for unhinted queries (not needed with hints).
+  void Build(const float* pos, const std::vector<uint32_t>& tris, bool accelerate) {
     const size_t nt = tris.size() / 3;
     triangles.clear();
     slot.assign(nt, -1);
@@ -118,9 +119,14 @@ struct SurfaceTree {
       slot[t] = static_cast<int64_t>(triangles.size());
       triangles.push_back(tri);
     }
-    tree.clear();
+    tree.clear();  // (also resets the KD-tree setting)
     tree.insert(triangles.begin(), triangles.end());
     tree.build();
+    if (accelerate) {
+      tree.accelerate_distance_queries();
+    } else {
+      tree.do_not_accelerate_distance_queries();
+    }
   }
 };
 
@@ -133,7 +139,6 @@ double DirectedRms(const float* pa, const std::vector<uint32_t>& ta, const float
   if (samples->empty()) return -1.0;
   double sum = 0.0;
   const bool use_hint = same_connectivity;
-  if (!use_hint) b_tree->tree.accelerate_distance_queries();
   for (const Sample& s : *samples) {
     const Point q = At(pa, ta, s);
     Point c;
@@ -162,17 +167,13 @@ double RmsSurfaceDistance(const DynamicMesh& original, const DynamicMesh& decode
   }
   const bool same = ta == tb;
   SurfaceTree tree_a, tree_b;
-  if (same) {
-    tree_a.tree.do_not_accelerate_distance_queries();
-    tree_b.tree.do_not_accelerate_distance_queries();
-  }
   std::vector<Sample> samples;
   double total = 0.0;
   for (uint32_t f = 0; f < original.frame_count; ++f) {
     const float* pa = original.frame(f);
     const float* pb = decoded.frame(f);
-    tree_a.Build(pa, ta);
-    tree_b.Build(pb, tb);
+    tree_a.Build(pa, ta, !same);
+    tree_b.Build(pb, tb, !same);
     if (tree_a.triangles.empty() || tree_b.triangles.empty()) return -1.0;
     const double ab = DirectedRms(pa, ta, pb, tb, &tree_b, same, &samples);
     const double ba = DirectedRms(pb, tb, pa, ta, &tree_a, same, &samples);
