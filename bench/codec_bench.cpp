@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   uint32_t fixed_k = 0;
   double fixed_step = 0, max_error = 0;
   bool surface = false;
-  double offset = 0.5, basis_scale = 1.0;
+  double offset = EncoderOptions{}.rounding_offset, basis_scale = 1.0;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--kg" && i + 1 < argc) {

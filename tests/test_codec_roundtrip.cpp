@@ -71,7 +71,7 @@ TEST_P(ShapeRoundTrip, MaxErrorModeMeetsTheBound) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ShapeRoundTrip, ::testing::ValuesIn(kShapes),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(Codec, SameInputGivesTheSameBytes) {
   DynamicMesh mesh = MakeSampleSequence(SampleShape::kBlob, 12, 20);

@@ -60,8 +60,10 @@ mpk_result DecodeWith(size_t which, const std::vector<uint8_t>& replacement) {
     if (r != MPK_OK) {
       // A failed section leaves the decoder usable: the real one is still accepted (when
       // everything before it was genuine; a corrupted earlier section may have decoded).
-      if (i == which) EXPECT_EQ(mpk_decoder_add_section(d, secs[i].bytes.data(), secs[i].bytes.size()), MPK_OK)
-          << "section " << i << " after failure " << r << ": " << mpk_decoder_last_message(d);
+      if (i == which) {
+        EXPECT_EQ(mpk_decoder_add_section(d, secs[i].bytes.data(), secs[i].bytes.size()), MPK_OK)
+            << "section " << i << " after failure " << r << ": " << mpk_decoder_last_message(d);
+      }
       return r;
     }
   }

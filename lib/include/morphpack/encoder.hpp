@@ -35,7 +35,7 @@ struct EncoderOptions {
 
   // Quantizer tuning (spec rationale R.2, R.3 give the measurements behind the defaults).
   double basis_step_scale = 1.0;  // basis step = scale * step / sqrt(energy of the vector)
-  double rounding_offset = 0.5;   // residual r -> sign(r) floor(|r| + offset); 0.5 = rounding
+  double rounding_offset = 0.4;   // residual r -> sign(r) floor(|r| + offset); 0.5 = rounding
 
   // Progress callback, called with a fraction in [0, 1] and a phase name; may be empty.
   void (*progress)(double fraction, const char* phase, void* user) = nullptr;

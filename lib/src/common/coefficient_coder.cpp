@@ -1,19 +1,31 @@
 #include "common/coefficient_coder.h"
 
+#include <cmath>
 #include <cstdlib>
 
 namespace morphpack {
 
-int BasisBucket(uint32_t k) {
-  // Basis vectors of similar energy share statistics; energy falls roughly geometrically.
-  static const uint32_t kStarts[CoefficientModel::kBuckets] = {0, 1, 2, 3, 4, 5, 6, 8, 10, 14, 20, 30, 45};
-  int b = 0;
-  while (b + 1 < CoefficientModel::kBuckets && k >= kStarts[b + 1]) ++b;
-  return b;
+std::vector<uint8_t> CoefficientClasses(const std::vector<float>& basis_steps) {
+  // basis_steps[0] is the mean's step; vector k has step basis_steps[k + 1].
+  std::vector<uint8_t> classes;
+  if (basis_steps.size() < 2) return classes;
+  const double s0 = basis_steps[1];
+  for (size_t k = 1; k < basis_steps.size(); ++k) {
+    // Energy ratio = (s_k / s_0)^2, computed with correctly rounded double operations so
+    // that every decoder gets the same class; frexp gives floor(log2(ratio)) + 1.
+    double ratio = (double(basis_steps[k]) * double(basis_steps[k])) / (s0 * s0);
+    int e = 0;
+    std::frexp(ratio, &e);
+    int c = (e - 1) / 2;  // a factor of 4 in energy per class
+    if (e < 1) c = 0;
+    if (c > CoefficientModel::kBuckets - 1) c = CoefficientModel::kBuckets - 1;
+    classes.push_back(uint8_t(c));
+  }
+  return classes;
 }
 
-CoefficientModel::CoefficientModel(uint32_t basis_count)
-    : basis_count_(basis_count), contexts_(size_t(3) * kBuckets * 4 * 4) {}
+CoefficientModel::CoefficientModel(const std::vector<uint8_t>& classes)
+    : basis_count_(uint32_t(classes.size())), classes_(classes), contexts_(size_t(3) * kBuckets * 4 * 4) {}
 
 IntegerContext* CoefficientModel::Context(int kind, uint32_t k, int32_t previous,
                                           const int32_t* const* refs, int ref_count) {
@@ -35,7 +47,7 @@ IntegerContext* CoefficientModel::Context(int kind, uint32_t k, int32_t previous
       nb = 3;
     }
   }
-  size_t index = ((size_t(kind) * kBuckets + size_t(BasisBucket(k))) * 4 + size_t(prev)) * 4 + size_t(nb);
+  size_t index = ((size_t(kind) * kBuckets + size_t(classes_[k])) * 4 + size_t(prev)) * 4 + size_t(nb);
   return &contexts_[index];
 }
 

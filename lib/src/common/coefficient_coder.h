@@ -24,9 +24,15 @@ inline int32_t NeighbourhoodAverage(int64_t sum, int64_t n) {
 // markedly in statistics (the paper's Figure 4), so each has its own contexts.
 enum ResidualKind : int { kResidualCoarse = 0, kResidualFinest = 1, kResidualLevel = 2 };
 
+// Energy class of each coefficient index (spec A.8.4): from the basis steps, which the
+// encoder sets inversely to the square root of each vector's energy. Class c holds the
+// vectors whose energy is 4^c to 4^(c+1) times below basis vector 0's.
+std::vector<uint8_t> CoefficientClasses(const std::vector<float>& basis_steps);
+
 class CoefficientModel {
  public:
-  explicit CoefficientModel(uint32_t basis_count);
+  // classes: one per coefficient index (CoefficientClasses), each < kBuckets.
+  explicit CoefficientModel(const std::vector<uint8_t>& classes);
 
   // Residuals of one vertex, coefficient 0..K-1. `refs` point at the residual vectors of the
   // vertices its prediction used (they give the neighbourhood context, spec A.8.4).
@@ -35,16 +41,16 @@ class CoefficientModel {
   bool Decode(RangeDecoder* dec, int kind, int32_t* residual, const int32_t* const* refs,
               int ref_count);
 
-  static constexpr int kBuckets = 13;
+  static constexpr int kBuckets = 16;
 
  private:
   IntegerContext* Context(int kind, uint32_t k, int32_t previous, const int32_t* const* refs,
                           int ref_count);
   uint32_t basis_count_;
+  std::vector<uint8_t> classes_;
   std::vector<IntegerContext> contexts_;  // [kind][bucket(k)][previous][neighbourhood]
 };
 
-int BasisBucket(uint32_t k);
 
 }  // namespace morphpack
 

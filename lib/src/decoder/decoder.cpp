@@ -34,6 +34,10 @@ struct mpk_decoder {
   uint32_t refined = 0;
   // The residual context model carries over from COARSE through the LEVEL sections.
   std::unique_ptr<CoefficientModel> model;
+  // Dequantized coefficients, coefficient-major (K x V), built on the first position query
+  // after a section: the layout lets the per-frame blend run over contiguous vertices.
+  mutable std::vector<float> blend_cache;
+  mutable bool blend_valid = false;
 
   uint32_t K() const { return header.basis_count; }
   uint32_t V() const { return header.vertex_count; }
@@ -115,7 +119,7 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
   const uint32_t K = d->K();
   std::vector<int32_t> q(size_t(d->V()) * K, 0), res(size_t(d->V()) * K, 0);
   RangeDecoder dec(s.payload, s.payload_size);
-  auto model_ptr = std::make_unique<CoefficientModel>(K);
+  auto model_ptr = std::make_unique<CoefficientModel>(CoefficientClasses(d->qbasis.steps));
   CoefficientModel& model = *model_ptr;
   std::vector<int64_t> pred(K);
   const int32_t* refs[3];
@@ -284,7 +288,10 @@ mpk_result mpk_decoder_add_section(mpk_decoder* d, const void* data, size_t size
       case kSectionCoarse: res = AddCoarse(d, s); break;
       default: res = AddLevel(d, s); break;
     }
-    if (res == MPK_OK) d->sections_done++;
+    if (res == MPK_OK) {
+      d->sections_done++;
+      d->blend_valid = false;
+    }
     return res;
   } catch (const std::bad_alloc&) {
     return Fail(d, MPK_ERROR_MEMORY, "out of memory");
@@ -341,20 +348,40 @@ mpk_result mpk_decoder_get_positions(const mpk_decoder* d, uint32_t frame, float
       slice[k * 3 + a] = d->basis[size_t(k) * 3 * F + size_t(a) * F + frame] * d->header.step;
     }
   }
-  const float mx = d->mean[frame], my = d->mean[F + frame], mz = d->mean[2 * size_t(F) + frame];
-  for (uint32_t v = 0; v < d->V(); ++v) {
-    const int32_t* q = d->q.data() + size_t(v) * K;
-    float x = mx, y = my, z = mz;
-    for (uint32_t k = 0; k < K; ++k) {
-      const float c = float(q[k]);
-      x += c * slice[k * 3];
-      y += c * slice[k * 3 + 1];
-      z += c * slice[k * 3 + 2];
+  const uint32_t V = d->V();
+  try {
+    if (!d->blend_valid) {
+      d->blend_cache.resize(size_t(K) * V);
+      for (uint32_t v = 0; v < V; ++v) {
+        const int32_t* q = d->q.data() + size_t(v) * K;
+        for (uint32_t k = 0; k < K; ++k) d->blend_cache[size_t(k) * V + v] = float(q[k]);
+      }
+      d->blend_valid = true;
     }
-    float* o = dst + size_t(v) * stride;
-    o[0] = x;
-    o[1] = y;
-    o[2] = z;
+    std::vector<float> xyz(size_t(V) * 3);
+    float* x = xyz.data();
+    float* y = x + V;
+    float* z = y + V;
+    std::fill(x, x + V, d->mean[frame]);
+    std::fill(y, y + V, d->mean[F + frame]);
+    std::fill(z, z + V, d->mean[2 * size_t(F) + frame]);
+    for (uint32_t k = 0; k < K; ++k) {
+      const float* c = d->blend_cache.data() + size_t(k) * V;
+      const float sx = slice[k * 3], sy = slice[k * 3 + 1], sz = slice[k * 3 + 2];
+      for (uint32_t v = 0; v < V; ++v) {
+        x[v] += c[v] * sx;
+        y[v] += c[v] * sy;
+        z[v] += c[v] * sz;
+      }
+    }
+    for (uint32_t v = 0; v < V; ++v) {
+      float* o = dst + size_t(v) * stride;
+      o[0] = x[v];
+      o[1] = y[v];
+      o[2] = z[v];
+    }
+  } catch (const std::bad_alloc&) {
+    return MPK_ERROR_MEMORY;
   }
   return MPK_OK;
 }

@@ -234,7 +234,7 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
   std::vector<int32_t> r(K);
   // One context model runs through COARSE and every LEVEL section in stream order (spec
   // A.8.4): small levels do not pay to learn their statistics again.
-  CoefficientModel model(K);
+  CoefficientModel model(CoefficientClasses(t.basis.steps));
   {
     std::vector<uint8_t> payload;
     RangeEncoder enc(&payload);
