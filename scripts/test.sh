@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Quick start, second command: builds and passes the whole test suite, twice: the release
+# build with warnings as errors, then the AddressSanitizer + UndefinedBehaviorSanitizer build
+# (set MORPHPACK_SKIP_SANITIZERS=1 to run only the first). Installs what is missing first.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+bash scripts/setup.sh
+jobs=2
+
+echo "== release build (warnings as errors)"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DMORPHPACK_WERROR=ON >/dev/null
+cmake --build build -j"$jobs"
+ctest --test-dir build --output-on-failure -j"$jobs"
+
+if [ "${MORPHPACK_SKIP_SANITIZERS:-0}" != 1 ]; then
+  echo "== sanitizer build (ASan + UBSan, warnings as errors)"
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMORPHPACK_SANITIZE=ON \
+    -DMORPHPACK_WERROR=ON >/dev/null
+  cmake --build build-asan -j"$jobs"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs"
+fi
+echo "all tests passed"
