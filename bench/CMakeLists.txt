@@ -2,3 +2,18 @@
 add_executable(codec_bench codec_bench.cpp)
 target_link_libraries(codec_bench PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
 target_compile_options(codec_bench PRIVATE ${MORPHPACK_WARNINGS})
+
+# Peer benchmark (issue 5): peer_tool prepares inputs for gltfpack, Draco and zstd, decodes their
+# outputs back to frames in the original vertex order and measures them with the project's
+# metrics; bench/run.sh drives it. Needs Draco, meshoptimizer and nlohmann json (scripts/setup.sh).
+find_package(draco QUIET CONFIG)
+find_package(meshoptimizer QUIET CONFIG)
+find_package(nlohmann_json 3 QUIET)
+if(TARGET draco::draco AND TARGET meshoptimizer::meshoptimizer AND nlohmann_json_FOUND)
+  add_executable(peer_tool peer_tool.cpp)
+  target_link_libraries(peer_tool PRIVATE morphpack_encoder morphpack_io morphpack_metrics
+    draco::draco meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
+  target_compile_options(peer_tool PRIVATE ${MORPHPACK_WARNINGS})
+else()
+  message(WARNING "bench: Draco, meshoptimizer or nlohmann json not found; peer_tool is not built")
+endif()

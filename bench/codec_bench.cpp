@@ -31,6 +31,21 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// --trace: prints how long each encoder phase took (phases come from the progress callback).
+struct Trace {
+  double start = 0, last = 0;
+  std::string phase;
+};
+void TraceProgress(double, const char* phase, void* user) {
+  Trace* t = static_cast<Trace*>(user);
+  if (t->phase != phase) {
+    double now = Now();
+    if (!t->phase.empty()) std::fprintf(stderr, "  phase %-24s %7.3f s\n", t->phase.c_str(), now - t->last);
+    t->phase = phase;
+    t->last = now;
+  }
+}
+
 int Usage() {
   std::fprintf(stderr,
                "usage: codec_bench [--kg E]... [--max-error D] [--frames A:B] [--levels N] [--fixed K:STEP]\n"
@@ -49,6 +64,8 @@ int main(int argc, char** argv) {
   double fixed_step = 0, max_error = 0;
   bool surface = false;
   double offset = EncoderOptions{}.rounding_offset, basis_scale = 1.0;
+  bool trace = false;
+  Trace tracer;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--kg" && i + 1 < argc) {
@@ -65,6 +82,8 @@ int main(int argc, char** argv) {
       offset = std::atof(argv[++i]);
     } else if (a == "--basis-scale" && i + 1 < argc) {
       basis_scale = std::atof(argv[++i]);
+    } else if (a == "--trace") {
+      trace = true;
     } else if (a == "--surface") {
       surface = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -116,6 +135,11 @@ int main(int argc, char** argv) {
     for (EncoderOptions& o : runs) {
       o.rounding_offset = offset;
       o.basis_step_scale = basis_scale;
+      if (trace) {
+        tracer = Trace{};
+        o.progress = TraceProgress;
+        o.progress_user = &tracer;
+      }
       EncodeResult res;
       st = Encode(mesh, o, &res);
       if (!st.ok()) {

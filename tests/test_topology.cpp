@@ -129,16 +129,27 @@ TEST(Topology, CoarseTraversalVisitsEveryVertexOnceAfterItsReferences) {
   ASSERT_EQ(order.size(), 55u);
   std::vector<int> seen(55, 0);
   int firsts = 0;
-  for (const auto& s : order) {
+  for (const auto& s : order.steps) {
     EXPECT_EQ(seen[s.vertex], 0);
-    for (uint32_t r : s.ref) {
-      if (r != kNoVertex) EXPECT_EQ(seen[r], 1) << "vertex " << s.vertex << " predicted from unseen " << r;
+    for (uint32_t i = 0; i < s.ref_count; ++i) {
+      uint32_t r = order.Refs(s)[i];
+      EXPECT_EQ(seen[r], 1) << "vertex " << s.vertex << " predicted from unseen " << r;
+    }
+    if (s.predictor == CoarsePredictor::kParallelogram) {
+      EXPECT_EQ(s.ref_count % 3, 0u);
+      EXPECT_GE(s.ref_count, 3u);
     }
     seen[s.vertex] = 1;
     firsts += s.predictor == CoarsePredictor::kFirst ? 1 : 0;
   }
   EXPECT_EQ(firsts, 2);  // one per component
   int parallelograms = 0;
-  for (const auto& s : order) parallelograms += s.predictor == CoarsePredictor::kParallelogram ? 1 : 0;
+  int multi = 0;
+  for (const auto& s : order.steps) {
+    parallelograms += s.predictor == CoarsePredictor::kParallelogram ? 1 : 0;
+    multi += s.ref_count >= 6 ? 1 : 0;
+  }
   EXPECT_EQ(parallelograms, 55 - 6);  // all but the three of each root triangle
+  // Vertices wait until several parallelograms can predict them: most of a grid's do.
+  EXPECT_GT(multi, 25);
 }

@@ -72,16 +72,27 @@ bool CoefficientModel::Decode(RangeDecoder* dec, int kind, int32_t* residual,
 
 namespace morphpack {
 
-void PredictCoarse(const CoarseStep& step, const int32_t* q, uint32_t K, int64_t* out) {
-  const int32_t* a = step.ref[0] != kNoVertex ? q + size_t(step.ref[0]) * K : nullptr;
-  const int32_t* b = step.ref[1] != kNoVertex ? q + size_t(step.ref[1]) * K : nullptr;
-  const int32_t* c = step.ref[2] != kNoVertex ? q + size_t(step.ref[2]) * K : nullptr;
-  for (uint32_t k = 0; k < K; ++k) {
-    switch (step.predictor) {
-      case CoarsePredictor::kFirst: out[k] = a ? a[k] : 0; break;
-      case CoarsePredictor::kDelta: out[k] = a[k]; break;
-      case CoarsePredictor::kAverage: out[k] = FloorDiv(int64_t(a[k]) + b[k] + 1, 2); break;
-      case CoarsePredictor::kParallelogram: out[k] = int64_t(a[k]) + b[k] - c[k]; break;
+void PredictCoarse(const CoarseStep& step, const uint32_t* refs, const int32_t* q, uint32_t K, int64_t* out) {
+  auto row = [&](uint32_t i) { return q + size_t(refs[i]) * K; };
+  switch (step.predictor) {
+    case CoarsePredictor::kFirst:
+      for (uint32_t k = 0; k < K; ++k) out[k] = step.ref_count ? row(0)[k] : 0;
+      break;
+    case CoarsePredictor::kDelta:
+      for (uint32_t k = 0; k < K; ++k) out[k] = row(0)[k];
+      break;
+    case CoarsePredictor::kAverage:
+      for (uint32_t k = 0; k < K; ++k) out[k] = FloorDiv(int64_t(row(0)[k]) + row(1)[k] + 1, 2);
+      break;
+    case CoarsePredictor::kParallelogram: {
+      // m parallelograms a + b - c, averaged with the rounding of spec A.8.3.
+      const uint32_t m = step.ref_count / 3;
+      for (uint32_t k = 0; k < K; ++k) {
+        int64_t sum = 0;
+        for (uint32_t i = 0; i < m; ++i) sum += int64_t(row(3 * i)[k]) + row(3 * i + 1)[k] - row(3 * i + 2)[k];
+        out[k] = m == 1 ? sum : NeighbourhoodAverage(sum, m);
+      }
+      break;
     }
   }
 }
@@ -94,12 +105,10 @@ void PredictAverage(const uint32_t* link, uint32_t link_size, const int32_t* q, 
   }
 }
 
-int CoarseRefs(const CoarseStep& step, const int32_t* residuals, uint32_t K, const int32_t** refs) {
-  int n = 0;
-  for (uint32_t r : step.ref) {
-    if (r != kNoVertex) refs[n++] = residuals + size_t(r) * K;
-  }
-  return n;
+void CoarseRefs(const CoarseStep& step, const uint32_t* refs, const int32_t* residuals, uint32_t K,
+                std::vector<const int32_t*>* out) {
+  out->clear();
+  for (uint32_t i = 0; i < step.ref_count; ++i) out->push_back(residuals + size_t(refs[i]) * K);
 }
 
 }  // namespace morphpack

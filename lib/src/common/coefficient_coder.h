@@ -60,11 +60,12 @@ namespace morphpack {
 
 // Prediction of a coarse vertex's K quantized coefficients from already decoded vertices
 // (spec A.7.2), written to out. q is the V x K matrix, vertex-major.
-void PredictCoarse(const CoarseStep& step, const int32_t* q, uint32_t K, int64_t* out);
+void PredictCoarse(const CoarseStep& step, const uint32_t* refs, const int32_t* q, uint32_t K, int64_t* out);
 // Neighbourhood-average prediction from the link (spec A.8.3).
 void PredictAverage(const uint32_t* link, uint32_t link_size, const int32_t* q, uint32_t K, int64_t* out);
 // Residual vectors that give the context of a coarse vertex (its prediction's references).
-int CoarseRefs(const CoarseStep& step, const int32_t* residuals, uint32_t K, const int32_t** refs);
+void CoarseRefs(const CoarseStep& step, const uint32_t* refs, const int32_t* residuals, uint32_t K,
+                std::vector<const int32_t*>* out);
 
 // Grouping coding context of an eligible vertex at a step (spec A.6.4).
 inline int GroupingContext(uint32_t step, size_t cycle_size) {

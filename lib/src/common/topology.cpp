@@ -1,6 +1,8 @@
 #include "common/topology.h"
 
 #include <algorithm>
+#include <set>
+#include <tuple>
 
 #include "common/bitstream.h"
 
@@ -176,83 +178,155 @@ std::vector<Triangle> DecimationMesh::TrianglesAtStep(uint32_t step) const {
   return out;
 }
 
-std::vector<CoarseStep> TraverseCoarse(const DecimationMesh& mesh) {
-  const uint32_t n = mesh.vertex_count();
-  std::vector<uint8_t> seen_vertex(n, 0);
-  std::vector<uint8_t> seen_triangle(mesh.triangle_slots(), 0);
-  std::vector<CoarseStep> order;
-  std::vector<uint32_t> queue;
-  uint32_t previous_root = kNoVertex;
+namespace {
 
-  auto visit_root_triangle = [&](const Triangle& tri) {
-    uint32_t known[3];
-    int known_count = 0;
-    for (uint32_t u : tri) {
-      if (seen_vertex[u]) {
-        known[known_count++] = u;
-        continue;
-      }
-      CoarseStep s{u, CoarsePredictor::kFirst, {kNoVertex, kNoVertex, kNoVertex}};
-      if (known_count == 0) {
-        s.ref[0] = previous_root;
-        previous_root = u;
-      } else if (known_count == 1) {
-        s.predictor = CoarsePredictor::kDelta;
-        s.ref[0] = known[0];
-      } else {
-        s.predictor = CoarsePredictor::kAverage;
-        s.ref[0] = known[0];
-        s.ref[1] = known[1];
-      }
-      seen_vertex[u] = 1;
-      order.push_back(s);
-      known[known_count++] = u;
+// The parallelogram configurations that can predict undecoded vertex x now: for each alive
+// triangle (a, b, x) in ascending triangle index with a and b decoded, the lowest-index other
+// alive triangle on edge (a, b) whose third vertex c is decoded gives a + b - c. Also counts
+// the triangles with two decoded vertices (the fallback when no parallelogram exists).
+struct Gate {
+  uint32_t parallelograms = 0;
+  uint32_t triangles = 0;
+};
+
+Gate Evaluate(const DecimationMesh& mesh, const std::vector<uint8_t>& decoded, uint32_t x,
+              std::vector<uint32_t>* refs, uint32_t* fallback_a, uint32_t* fallback_b) {
+  Gate g;
+  std::vector<uint32_t> fan = mesh.Incident(x);
+  std::sort(fan.begin(), fan.end());
+  for (uint32_t t : fan) {
+    const Triangle& tri = mesh.triangle(t);
+    int at = tri[0] == x ? 0 : (tri[1] == x ? 1 : 2);
+    uint32_t a = tri[(at + 1) % 3], b = tri[(at + 2) % 3];
+    if (a == x || b == x || a == b || !decoded[a] || !decoded[b]) continue;
+    if (g.triangles == 0 && fallback_a) {
+      *fallback_a = a;
+      *fallback_b = b;
     }
+    g.triangles++;
+    uint32_t best = kNoVertex, best_c = kNoVertex;
+    for (uint32_t o : mesh.Incident(a)) {
+      if (o == t || (best != kNoVertex && o >= best)) continue;
+      const Triangle& ot = mesh.triangle(o);
+      bool has_b = ot[0] == b || ot[1] == b || ot[2] == b;
+      if (!has_b) continue;
+      uint32_t c = kNoVertex;
+      for (uint32_t u : ot) {
+        if (u != a && u != b) c = u;
+      }
+      if (c == kNoVertex || c == x || !decoded[c]) continue;
+      best = o;
+      best_c = c;
+    }
+    if (best == kNoVertex) continue;
+    g.parallelograms++;
+    if (refs) refs->insert(refs->end(), {a, b, best_c});
+  }
+  return g;
+}
+
+}  // namespace
+
+CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
+  const uint32_t n = mesh.vertex_count();
+  std::vector<uint8_t> decoded(n, 0);
+  std::vector<Gate> gates(n);
+  CoarseOrder order;
+  uint32_t previous_root = kNoVertex;
+  // Candidates by (most parallelograms, most decoded triangles, lowest index).
+  using Key = std::tuple<int64_t, int64_t, uint32_t>;
+  std::set<Key> candidates;
+  std::vector<uint8_t> in_set(n, 0);
+  std::vector<uint32_t> touched;
+
+  auto refresh = [&](uint32_t x) {
+    if (decoded[x]) return;
+    if (in_set[x]) candidates.erase(Key{-int64_t(gates[x].parallelograms), -int64_t(gates[x].triangles), x});
+    gates[x] = Evaluate(mesh, decoded, x, nullptr, nullptr, nullptr);
+    in_set[x] = gates[x].triangles > 0;
+    if (in_set[x]) candidates.insert(Key{-int64_t(gates[x].parallelograms), -int64_t(gates[x].triangles), x});
+  };
+  // Decoding u changes the gates of its neighbours (u as a or b) and of the vertices across
+  // the far edges of its triangles (u as c).
+  auto decode = [&](uint32_t u, CoarsePredictor p, std::initializer_list<uint32_t> refs) {
+    CoarseStep s{u, p, uint32_t(order.refs.size()), 0};
+    for (uint32_t r : refs) {
+      if (r == kNoVertex) continue;
+      order.refs.push_back(r);
+      s.ref_count++;
+    }
+    order.steps.push_back(s);
+    decoded[u] = 1;
+    if (in_set[u]) {
+      candidates.erase(Key{-int64_t(gates[u].parallelograms), -int64_t(gates[u].triangles), u});
+      in_set[u] = 0;
+    }
+    touched.clear();
+    for (uint32_t t : mesh.Incident(u)) {
+      const Triangle& tri = mesh.triangle(t);
+      for (uint32_t v : tri) touched.push_back(v);
+      for (int e = 0; e < 3; ++e) {
+        uint32_t a = tri[e], b = tri[(e + 1) % 3];
+        if (a == u || b == u) continue;
+        for (uint32_t o : mesh.Incident(a)) {
+          if (o == t) continue;
+          const Triangle& ot = mesh.triangle(o);
+          if (ot[0] == b || ot[1] == b || ot[2] == b) {
+            for (uint32_t v : ot) touched.push_back(v);
+          }
+        }
+      }
+    }
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    for (uint32_t v : touched) refresh(v);
   };
 
+  std::vector<uint32_t> refs;
   for (uint32_t root = 0; root < n; ++root) {
-    if (!mesh.VertexAlive(root) || seen_vertex[root]) continue;
+    if (!mesh.VertexAlive(root) || decoded[root]) continue;
     const auto& fan = mesh.Incident(root);
     if (fan.empty()) {
-      order.push_back({root, CoarsePredictor::kFirst, {previous_root, kNoVertex, kNoVertex}});
+      decode(root, CoarsePredictor::kFirst, {previous_root});
       previous_root = root;
-      seen_vertex[root] = 1;
       continue;
     }
     uint32_t t0 = *std::min_element(fan.begin(), fan.end());
     Triangle tri = mesh.triangle(t0);
     while (tri[0] != root) std::rotate(tri.begin(), tri.begin() + 1, tri.end());
-    visit_root_triangle(tri);
-    seen_triangle[t0] = 1;
-    queue.clear();
-    queue.push_back(t0);
-    // Breadth-first over triangles sharing an edge; each edge's neighbours in ascending
-    // triangle index. A newly reached vertex is predicted across the edge it was reached by.
-    for (size_t head = 0; head < queue.size(); ++head) {
-      const Triangle cur = mesh.triangle(queue[head]);
-      for (int e = 0; e < 3; ++e) {
-        uint32_t a = cur[e], b = cur[(e + 1) % 3], opposite = cur[(e + 2) % 3];
-        std::vector<uint32_t> across;
-        for (uint32_t t : mesh.Incident(a)) {
-          if (seen_triangle[t]) continue;
-          const Triangle& o = mesh.triangle(t);
-          if (o[0] == b || o[1] == b || o[2] == b) across.push_back(t);
-        }
-        std::sort(across.begin(), across.end());
-        for (uint32_t t : across) {
-          seen_triangle[t] = 1;
-          const Triangle& o = mesh.triangle(t);
-          for (uint32_t d : o) {
-            if (d == a || d == b || seen_vertex[d]) continue;
-            order.push_back({d, CoarsePredictor::kParallelogram, {a, b, opposite}});
-            seen_vertex[d] = 1;
-          }
-          queue.push_back(t);
-        }
+    // The root triangle: its undecoded vertices in order, each from those before it.
+    uint32_t known[3];
+    int known_count = 0;
+    for (uint32_t u : tri) {
+      if (decoded[u]) {
+        known[known_count++] = u;
+        continue;
+      }
+      if (known_count == 0) {
+        decode(u, CoarsePredictor::kFirst, {previous_root});
+        previous_root = u;
+      } else if (known_count == 1) {
+        decode(u, CoarsePredictor::kDelta, {known[0]});
+      } else {
+        decode(u, CoarsePredictor::kAverage, {known[0], known[1]});
+      }
+      known[known_count++] = u;
+    }
+    while (!candidates.empty()) {
+      uint32_t x = std::get<2>(*candidates.begin());
+      refs.clear();
+      uint32_t fa = kNoVertex, fb = kNoVertex;
+      Gate g = Evaluate(mesh, decoded, x, &refs, &fa, &fb);
+      if (g.parallelograms > 0) {
+        // The step is appended first (with no references), then given its triples.
+        decode(x, CoarsePredictor::kParallelogram, {});
+        order.steps.back().ref_begin = uint32_t(order.refs.size());
+        order.refs.insert(order.refs.end(), refs.begin(), refs.end());
+        order.steps.back().ref_count = uint32_t(refs.size());
+      } else {
+        decode(x, CoarsePredictor::kAverage, {fa, fb});
       }
     }
-    // Triangles of this component reached only through a vertex (non-manifold spots) start
-    // their own traversal from a later root; nothing else to do here.
   }
   return order;
 }

@@ -94,18 +94,27 @@ enum class CoarsePredictor : uint8_t {
   kFirst = 0,         // first vertex of a component: from the previous component's first
   kDelta = 1,         // from one vertex
   kAverage = 2,       // rounded average of two vertices
-  kParallelogram = 3  // b + c - a, paper equation (1)
+  kParallelogram = 3  // rounded average of m parallelograms b + c - a, paper equation (1)
 };
 
 struct CoarseStep {
   uint32_t vertex;
   CoarsePredictor predictor;
-  uint32_t ref[3];  // kFirst: ref[0] = previous root or kNone; kDelta: ref[0];
-                    // kAverage: ref[0], ref[1]; kParallelogram: ref[0] + ref[1] - ref[2]
+  uint32_t ref_begin;  // into CoarseOrder::refs
+  uint32_t ref_count;  // kFirst: 0 or 1 (previous root); kDelta: 1; kAverage: 2;
+                       // kParallelogram: 3m, triples (b, c, a) predicting b + c - a
 };
 constexpr uint32_t kNoVertex = 0xFFFFFFFFu;
 
-// Traversal of every alive vertex of the (coarse) mesh, spec A.7.1.
-std::vector<CoarseStep> TraverseCoarse(const DecimationMesh& mesh);
+struct CoarseOrder {
+  std::vector<CoarseStep> steps;
+  std::vector<uint32_t> refs;
+  size_t size() const { return steps.size(); }
+  const uint32_t* Refs(const CoarseStep& s) const { return refs.data() + s.ref_begin; }
+};
+
+// Order and predictors of every alive vertex of the (coarse) mesh, spec A.7.1: component by
+// component, each vertex chosen when the most parallelograms can predict it.
+CoarseOrder TraverseCoarse(const DecimationMesh& mesh);
 
 }  // namespace morphpack

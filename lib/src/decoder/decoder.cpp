@@ -27,7 +27,7 @@ struct mpk_decoder {
 
   std::unique_ptr<DecimationMesh> mesh;
   std::vector<LevelRecord> levels;  // levels[s - 1]: step s
-  std::vector<CoarseStep> coarse_order;
+  CoarseOrder coarse_order;
 
   std::vector<int32_t> q;         // V x K quantized coefficients, current best
   std::vector<int32_t> residual;  // V x K decoded residuals (zero where not yet refined)
@@ -122,12 +122,13 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
   auto model_ptr = std::make_unique<CoefficientModel>(CoefficientClasses(d->qbasis.steps));
   CoefficientModel& model = *model_ptr;
   std::vector<int64_t> pred(K);
-  const int32_t* refs[3];
-  for (const CoarseStep& step : d->coarse_order) {
-    PredictCoarse(step, q.data(), K, pred.data());
-    int nref = CoarseRefs(step, res.data(), K, refs);
+  std::vector<const int32_t*> refs;
+  for (const CoarseStep& step : d->coarse_order.steps) {
+    const uint32_t* ref_ids = d->coarse_order.Refs(step);
+    PredictCoarse(step, ref_ids, q.data(), K, pred.data());
+    CoarseRefs(step, ref_ids, res.data(), K, &refs);
     int32_t* r = res.data() + size_t(step.vertex) * K;
-    if (!model.Decode(&dec, kResidualCoarse, r, refs, nref)) {
+    if (!model.Decode(&dec, kResidualCoarse, r, refs.data(), int(refs.size()))) {
       return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
                   "COARSE: residuals end early or are corrupt at vertex " + std::to_string(step.vertex));
     }

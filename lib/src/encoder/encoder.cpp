@@ -39,7 +39,7 @@ struct Analysis {
   double bbox_diagonal = 0;
   DecimationResult decimation;
   // Per level count n: the coarse traversal of the mesh after n steps.
-  std::vector<std::vector<CoarseStep>> coarse_orders;
+  std::vector<CoarseOrder> coarse_orders;
   std::vector<std::vector<uint8_t>> grouping_sections;  // per n, framed
 };
 
@@ -238,13 +238,14 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
   {
     std::vector<uint8_t> payload;
     RangeEncoder enc(&payload);
-    const int32_t* refs[3];
-    for (const CoarseStep& s : an.coarse_orders[n]) {
-      PredictCoarse(s, q.data(), K, pred.data());
+    std::vector<const int32_t*> refs;
+    for (const CoarseStep& s : an.coarse_orders[n].steps) {
+      const uint32_t* ref_ids = an.coarse_orders[n].Refs(s);
+      PredictCoarse(s, ref_ids, q.data(), K, pred.data());
       int32_t* rv = res.data() + size_t(s.vertex) * K;
       quantize(s.vertex, pred.data(), rv);
-      int nref = CoarseRefs(s, res.data(), K, refs);
-      model.Encode(&enc, kResidualCoarse, rv, refs, nref);
+      CoarseRefs(s, ref_ids, res.data(), K, &refs);
+      model.Encode(&enc, kResidualCoarse, rv, refs.data(), int(refs.size()));
       if (want_histogram) {
         for (uint32_t k = 0; k < K; ++k) out.histogram[rv[k]]++;
       }
@@ -308,24 +309,41 @@ double QuantizationError(const Trial& t, const std::vector<int32_t>& q) {
   return sum * t.step * t.step;
 }
 
-// Codes a trial for every level count in [n_lo, n_hi] and keeps the smallest stream.
-Coded CodeTrial(const Analysis& an, const Trial& t, uint32_t n_lo, uint32_t n_hi, double offset, bool want_max) {
+// Codes a trial for level counts in [n_lo, n_hi] and keeps the smallest stream. The size is
+// close to unimodal in the level count, so a local search from `start` suffices: it walks in
+// the direction that shrinks the stream and stops at the first count that does not.
+Coded CodeTrial(const Analysis& an, const Trial& t, uint32_t n_lo, uint32_t n_hi, double offset, bool want_max,
+                uint32_t start) {
   size_t basis = FrameSection(kSectionBasis, 0, EncodeBasisPayload(t.basis)).size();
-  Coded best;
-  best.bytes = std::numeric_limits<size_t>::max();
-  std::vector<int32_t> q;
-  for (uint32_t n = n_lo; n <= n_hi; ++n) {
-    size_t total = HeaderBytes(n) + basis + an.grouping_sections[n].size() +
-                   EncodeCoefficients(an, t, n, offset, false, &q).total();
-    if (total < best.bytes) {
-      best.bytes = total;
-      best.levels = n;
-      best.q = q;
+  std::vector<size_t> sizes(n_hi + 1, 0);
+  std::vector<std::vector<int32_t>> qs(n_hi + 1);
+  auto size_of = [&](uint32_t n) {
+    if (sizes[n] == 0) {
+      sizes[n] = HeaderBytes(n) + basis + an.grouping_sections[n].size() +
+                 EncodeCoefficients(an, t, n, offset, false, &qs[n]).total();
+    }
+    return sizes[n];
+  };
+  uint32_t best = std::min(std::max(start, n_lo), n_hi);
+  size_of(best);
+  for (int dir : {+1, -1}) {
+    uint32_t n = best;
+    while ((dir > 0 && n < n_hi) || (dir < 0 && n > n_lo)) {
+      n = uint32_t(int(n) + dir);
+      if (size_of(n) < sizes[best]) {
+        best = n;
+      } else {
+        break;
+      }
     }
   }
-  best.error_energy = t.base_error + QuantizationError(t, best.q);
-  if (want_max) best.max_error = MaxError(an, t, best.q);
-  return best;
+  Coded c;
+  c.levels = best;
+  c.bytes = sizes[best];
+  c.q = std::move(qs[best]);
+  c.error_energy = t.base_error + QuantizationError(t, c.q);
+  if (want_max) c.max_error = MaxError(an, t, c.q);
+  return c;
 }
 
 Status Validate(const DynamicMesh& m) {
@@ -451,7 +469,7 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
     if (!RunTrial(an, options.basis_count, step, options.basis_step_scale, &best)) {
       return Status::Error(StatusCode::kInvalidArgument, "step too small for the coefficient range");
     }
-    best_coded = CodeTrial(an, best, n_lo, N, offset, true);
+    best_coded = CodeTrial(an, best, n_lo, N, offset, true, N);
   } else {
     const bool by_max = options.rate_control == EncoderOptions::RateControl::kMaxError;
     const double target = by_max ? options.max_error * an.bbox_diagonal
@@ -466,10 +484,21 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
     }
     // For a given K, the largest step whose coded result meets the target (the error grows
     // with the step): a secant search on the error model tail + a step^2, kept bracketed.
+    // The step search codes with one level count (the best so far): the error hardly
+    // depends on it. The level count is then chosen for the step found, and the step
+    // shrunk if that choice moved the error over the target.
+    uint32_t n_guess = n_lo == N ? N : 0;
     auto solve_step = [&](uint32_t K, Trial* out_trial, Coded* out_coded) -> bool {
       double budget = by_max ? target : target - tail[K];
       if (!(budget > 0)) return false;
       double step = by_max ? target * 0.5 : std::sqrt(12.0 * budget / (1.5 * double(V) * double(K)));
+      if (best.valid && !by_max) {
+        // Warm start from the best K so far: the step scales with the error budget per coefficient.
+        double prev_budget = target - tail[best.K];
+        if (prev_budget > 0) step = best.step * std::sqrt((budget / double(K)) / (prev_budget / double(best.K)));
+      } else if (best.valid) {
+        step = best.step;
+      }
       double lo = 0, hi = 0;  // lo: a step that meets the target; hi: one that does not
       bool have = false;
       for (int it = 0; it < 14; ++it) {
@@ -479,11 +508,11 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
           step *= 2;
           continue;
         }
-        Coded c = CodeTrial(an, t, n_lo, N, offset, by_max);
+        Coded c = CodeTrial(an, t, n_guess, n_guess, offset, by_max, n_guess);
         double e = metric(c);
         if (e <= target) {
           lo = step;
-          if (!have || c.bytes < out_coded->bytes) {
+          if (!have || step > out_trial->step) {
             *out_trial = std::move(t);
             *out_coded = std::move(c);
           }
@@ -500,7 +529,21 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
         if (lo > 0 && next <= lo) next = hi > 0 ? std::sqrt(lo * hi) : lo * 1.3;
         step = next;
       }
-      return have;
+      if (!have) return false;
+      if (n_lo == N) return true;
+      // Level count for this step; keep it only while the target still holds.
+      for (int shrink = 0; shrink < 8; ++shrink) {
+        Coded c = CodeTrial(an, *out_trial, n_lo, N, offset, by_max, n_guess);
+        if (metric(c) <= target) {
+          if (c.bytes < out_coded->bytes || out_coded->levels != c.levels) *out_coded = std::move(c);
+          return true;
+        }
+        Trial t;
+        if (!RunTrial(an, K, out_trial->step * 0.995, options.basis_step_scale, &t)) break;
+        *out_trial = std::move(t);
+      }
+      *out_coded = CodeTrial(an, *out_trial, n_guess, n_guess, offset, by_max, n_guess);
+      return metric(*out_coded) <= target;
     };
     uint32_t k_start = 1;
     if (!by_max) {
@@ -520,6 +563,7 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
         if (c.bytes < best_coded.bytes) {
           best = std::move(t);
           best_coded = std::move(c);
+          n_guess = best_coded.levels;
           worse = 0;
         } else if (++worse >= 2) {
           break;
