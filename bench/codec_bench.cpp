@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   bool surface = false;
   double offset = EncoderOptions{}.rounding_offset, basis_scale = 1.0;
   bool trace = false;
+  double queue = EncoderOptions{}.queue_fraction;
   Trace tracer;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -82,6 +83,8 @@ int main(int argc, char** argv) {
       offset = std::atof(argv[++i]);
     } else if (a == "--basis-scale" && i + 1 < argc) {
       basis_scale = std::atof(argv[++i]);
+    } else if (a == "--queue" && i + 1 < argc) {
+      queue = std::atof(argv[++i]);
     } else if (a == "--trace") {
       trace = true;
     } else if (a == "--surface") {
@@ -135,6 +138,7 @@ int main(int argc, char** argv) {
     for (EncoderOptions& o : runs) {
       o.rounding_offset = offset;
       o.basis_step_scale = basis_scale;
+      o.queue_fraction = queue;
       if (trace) {
         tracer = Trace{};
         o.progress = TraceProgress;

@@ -2,6 +2,8 @@
 // (issue 5). It prepares inputs for the peers and decodes their outputs back into frames in the
 // original vertex order, then measures them with morphpack's own CompareSequences. Every
 // measuring command prints one JSON object per line on stdout. Not a test: it prints figures.
+// Measuring commands take --surface (RMS surface distance over every frame) or
+// --surface-frames N (over N evenly spaced frames; it is the slow part).
 //
 //   peer_tool prepare SEQ_DIR|IN.gltf|IN.glb -o DIR [--frames A:B]
 //        frames A:B of a frame folder, or a glTF's morph animation baked at its keyframes
@@ -13,7 +15,7 @@
 //        header (V, F, T as uint32) + triangles (uint32) + positions (float32, frame-major)
 //   peer_tool eval-draco SEQ_DIR DRC_DIR [--surface] [--reps N] [--tag S]
 //        decodes every frame's .drc with the Draco library (timed), matches vertices per frame
-//   peer_tool eval-gltf SEQ_DIR OUT.glb [--times-of SRC.gltf | --fps R] [--surface] [--reps N]
+//   peer_tool eval-gltf SEQ_DIR OUT.glb [--times-of TIMES.json | --fps R] [--ref-gltf IN.glb] [--reps N]
 //        decodes a gltfpack output (EXT_meshopt_compression, KHR_mesh_quantization) with
 //        meshoptimizer (timed), bakes its morph animation back into frames, matches vertices
 //        by trajectory
@@ -283,14 +285,40 @@ DynamicMesh Remap(const DynamicMesh& orig, const DynamicMesh& dec, const std::ve
   return r;
 }
 
-json ErrorJson(const DynamicMesh& orig, const DynamicMesh& dec, bool surface) {
+// Errors by the project's metrics. The RMS surface distance (the slow part) is computed over
+// `surface_frames` evenly spaced frames (0: every frame; < 0: not at all).
+int g_surface_frames = -1;
+
+DynamicMesh SubsampleFrames(const DynamicMesh& m, uint32_t n) {
+  DynamicMesh r;
+  r.vertex_count = m.vertex_count;
+  r.triangles = m.triangles;
+  n = std::min(n, m.frame_count);
+  for (uint32_t i = 0; i < n; ++i) {
+    uint32_t f = n == 1 ? 0 : uint32_t(uint64_t(i) * (m.frame_count - 1) / (n - 1));
+    r.positions.insert(r.positions.end(), m.frame(f), m.frame(f) + size_t(m.vertex_count) * 3);
+  }
+  r.frame_count = n;
+  return r;
+}
+
+json ErrorJson(const DynamicMesh& orig, const DynamicMesh& dec) {
   ErrorReport er;
-  Check(CompareSequences(orig, dec, &er, surface), "compare");
+  Check(CompareSequences(orig, dec, &er, g_surface_frames == 0), "compare");
+  uint32_t surface_frames = g_surface_frames == 0 ? orig.frame_count : uint32_t(std::max(g_surface_frames, 0));
+  if (g_surface_frames > 0) {
+    ErrorReport es;
+    Check(CompareSequences(SubsampleFrames(orig, surface_frames), SubsampleFrames(dec, surface_frames), &es, true),
+          "compare surface");
+    er.rms_surface = es.rms_surface;
+    surface_frames = std::min(surface_frames, orig.frame_count);
+  }
   json j;
   j["kg"] = er.kg_error;
   j["max_error"] = er.max_error;
   j["max_error_abs"] = er.max_error_abs;
   j["rms_surface"] = er.rms_surface >= 0 ? json(er.rms_surface) : json(nullptr);
+  j["rms_surface_frames"] = er.rms_surface >= 0 ? surface_frames : 0;
   j["bbox_diagonal"] = er.bbox_diagonal;
   return j;
 }
@@ -890,7 +918,7 @@ int CmdCheckRaw(const Args& a) {
               std::memcmp(bytes.data() + 12 + dm.triangles.size() * 4, dm.positions.data(), dm.positions.size() * 4) == 0;
   DynamicMesh dec = dm;
   if (bytes.size() == expect) std::memcpy(dec.positions.data(), bytes.data() + 12 + dm.triangles.size() * 4, dm.positions.size() * 4);
-  json j = ErrorJson(dm, dec, false);
+  json j = ErrorJson(dm, dec);
   j["identical"] = same;
   std::printf("%s\n", j.dump().c_str());
   return same ? 0 : 1;
@@ -949,7 +977,7 @@ int CmdEvalDraco(const Args& a) {
       for (int k = 0; k < 3; ++k) rem.frame(f)[v * 3 + k] = pts[size_t(nn[0].second) * 3 + k];
     }
   }
-  json j = ErrorJson(orig, rem, a.has("--surface"));
+  json j = ErrorJson(orig, rem);
   j["method"] = "draco";
   j["tag"] = a.get("--tag");
   j["bytes"] = total;
@@ -989,9 +1017,16 @@ int CmdEvalGltf(const Args& a) {
   }
   DynamicMesh dec = Bake(g, ft);
   if (dec.frame_count != orig.frame_count) Die("frame count differs");
+  if (a.has("--ref-gltf")) {
+    // Matching check: the reference is the bake of the uncompressed input glTF itself, so a
+    // lossless round trip must give exactly zero error (no float rounding of base + delta).
+    Gltf rg;
+    LoadGltf(a.get("--ref-gltf"), &rg);
+    orig = Bake(rg, ft);
+  }
   std::vector<uint32_t> map = MatchByTrajectory(orig, dec);
   DynamicMesh rem = Remap(orig, dec, map);
-  json j = ErrorJson(orig, rem, a.has("--surface"));
+  json j = ErrorJson(orig, rem);
   size_t file_bytes = fs::file_size(a.pos[1]);
   j["method"] = "gltfpack";
   j["tag"] = a.get("--tag");
@@ -1026,7 +1061,7 @@ int CmdEvalFrames(const Args& a) {
   Check(ReadFrameSequence({a.pos[0]}, &orig), a.pos[0]);
   Check(ReadFrameSequence({a.pos[1]}, &cand), a.pos[1]);
   if (a.has("--match")) cand = Remap(orig, cand, MatchByTrajectory(orig, cand));
-  json j = ErrorJson(orig, cand, a.has("--surface"));
+  json j = ErrorJson(orig, cand);
   std::printf("%s\n", j.dump().c_str());
   return 0;
 }
@@ -1079,7 +1114,7 @@ int CmdMpk(const Args& a) {
     }
     DynamicMesh decoded;
     Check(DecodeSections(res.sections, mesh.triangles, mesh.vertex_count, &decoded), "decode");
-    json j = ErrorJson(mesh, decoded, a.has("--surface"));
+    json j = ErrorJson(mesh, decoded);
     const size_t stream = res.stats.total_bytes();
     const size_t container = PackContainer(mesh, res).size();
     j["method"] = levels == 0 ? "morphpack-levels0" : "morphpack";
@@ -1118,6 +1153,8 @@ int main(int argc, char** argv) {
   }
   std::string cmd = argv[1];
   Args a = Parse(argc, argv, 2);
+  if (a.has("--surface")) g_surface_frames = 0;
+  if (a.has("--surface-frames")) g_surface_frames = std::atoi(a.get("--surface-frames").c_str());
   if (cmd == "prepare") return CmdPrepare(a);
   if (cmd == "write-gltf") return CmdWriteGltf(a);
   if (cmd == "write-raw") return CmdWriteRaw(a);

@@ -1,5 +1,6 @@
 #include "common/coefficient_coder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -102,6 +103,52 @@ void PredictAverage(const uint32_t* link, uint32_t link_size, const int32_t* q, 
     int64_t sum = 0;
     for (uint32_t i = 0; i < link_size; ++i) sum += q[size_t(link[i]) * K + k];
     out[k] = NeighbourhoodAverage(sum, link_size);
+  }
+}
+
+Adjacency BuildAdjacency(uint32_t vertex_count, const std::vector<Triangle>& triangles) {
+  std::vector<std::vector<uint32_t>> lists(vertex_count);
+  for (const Triangle& t : triangles) {
+    for (int e = 0; e < 3; ++e) {
+      uint32_t a = t[size_t(e)], b = t[size_t((e + 1) % 3)];
+      if (a == b) continue;
+      lists[a].push_back(b);
+      lists[b].push_back(a);
+    }
+  }
+  Adjacency adj;
+  adj.offsets.reserve(vertex_count + 1);
+  adj.offsets.push_back(0);
+  for (auto& l : lists) {
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+    adj.neighbours.insert(adj.neighbours.end(), l.begin(), l.end());
+    adj.offsets.push_back(uint32_t(adj.neighbours.size()));
+  }
+  return adj;
+}
+
+void PredictLevel(const uint32_t* link, uint32_t link_size, const int32_t* q, uint32_t K, const Adjacency& coarser,
+                  int alpha, int64_t* out) {
+  if (alpha == 0) {
+    PredictAverage(link, link_size, q, K, out);
+    return;
+  }
+  const int64_t n = link_size;
+  for (uint32_t k = 0; k < K; ++k) {
+    int64_t a = 0, c = 0;
+    for (uint32_t i = 0; i < link_size; ++i) {
+      const uint32_t u = link[i];
+      const int64_t qu = q[size_t(u) * K + k];
+      a += qu;
+      const uint32_t b = coarser.offsets[u], e = coarser.offsets[u + 1];
+      if (e == b) continue;
+      int64_t sum = 0;
+      for (uint32_t j = b; j < e; ++j) sum += q[size_t(coarser.neighbours[j]) * K + k];
+      c += NeighbourhoodAverage(sum, e - b) - qu;
+    }
+    // round((4a - alpha c) / (4n)), half up: floor((8a - 2 alpha c + 4n) / (8n)).
+    out[k] = FloorDiv(8 * a - 2 * int64_t(alpha) * c + 4 * n, 8 * n);
   }
 }
 

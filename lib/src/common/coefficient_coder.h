@@ -63,6 +63,21 @@ namespace morphpack {
 void PredictCoarse(const CoarseStep& step, const uint32_t* refs, const int32_t* q, uint32_t K, int64_t* out);
 // Neighbourhood-average prediction from the link (spec A.8.3).
 void PredictAverage(const uint32_t* link, uint32_t link_size, const int32_t* q, uint32_t K, int64_t* out);
+// Neighbour lists of the mesh at one level (sorted, unique), for the Laplacian correction.
+struct Adjacency {
+  std::vector<uint32_t> offsets;  // V + 1
+  std::vector<uint32_t> neighbours;
+};
+Adjacency BuildAdjacency(uint32_t vertex_count, const std::vector<Triangle>& triangles);
+
+// Prediction of a vertex re-inserted at a level (spec A.8.3): the neighbourhood average of
+// its link, corrected by alpha/4 of the link's own mean Laplacian in the coarser mesh
+// (the umbrella average is biased by the curvature of the field; the coarser mesh measures
+// it). alpha = 0 is the plain average of the paper.
+void PredictLevel(const uint32_t* link, uint32_t link_size, const int32_t* q, uint32_t K, const Adjacency& coarser,
+                  int alpha, int64_t* out);
+constexpr int kMaxLevelAlpha = 4;
+
 // Residual vectors that give the context of a coarse vertex (its prediction's references).
 void CoarseRefs(const CoarseStep& step, const uint32_t* refs, const int32_t* residuals, uint32_t K,
                 std::vector<const int32_t*>* out);

@@ -162,7 +162,15 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
   }
   std::vector<int32_t> q = d->q, res = d->residual;
   const LevelRecord& rec = d->levels[step - 1];
-  RangeDecoder dec(s.payload, s.payload_size);
+  if (s.payload_size < 1) return Fail(d, MPK_ERROR_TRUNCATED, "LEVEL " + std::to_string(step) + ": no predictor byte");
+  const int alpha = s.payload[0];
+  if (alpha > kMaxLevelAlpha) {
+    return Fail(d, MPK_ERROR_CORRUPT, "LEVEL " + std::to_string(step) + ": correction " + std::to_string(alpha) + " above 4");
+  }
+  // The mesh this level is re-inserted into: the one after `step` decimation steps.
+  Adjacency coarser;
+  if (alpha != 0) coarser = BuildAdjacency(d->V(), d->mesh->TrianglesAtStep(step));
+  RangeDecoder dec(s.payload + 1, s.payload_size - 1);
   auto model_ptr = std::make_unique<CoefficientModel>(*d->model);
   CoefficientModel& model = *model_ptr;
   std::vector<int64_t> pred(K);
@@ -172,7 +180,7 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     const uint32_t v = rec.vertices[i];
     const uint32_t* link = rec.links.data() + rec.link_offsets[i];
     const uint32_t n = rec.link_offsets[i + 1] - rec.link_offsets[i];
-    PredictAverage(link, n, q.data(), K, pred.data());
+    PredictLevel(link, n, q.data(), K, coarser, alpha, pred.data());
     refs.resize(n);
     for (uint32_t j = 0; j < n; ++j) refs[j] = res.data() + size_t(link[j]) * K;
     int32_t* r = res.data() + size_t(v) * K;

@@ -41,6 +41,7 @@ struct Analysis {
   // Per level count n: the coarse traversal of the mesh after n steps.
   std::vector<CoarseOrder> coarse_orders;
   std::vector<std::vector<uint8_t>> grouping_sections;  // per n, framed
+  std::vector<Adjacency> adjacency;  // per step s: the mesh after s steps
 };
 
 // One point of the search: a basis size and step with its quantized data and error.
@@ -257,25 +258,51 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
   std::vector<const int32_t*> refs;
   for (uint32_t step = n; step >= 1; --step) {
     const LevelRecord& rec = an.decimation.levels[step - 1];
-    std::vector<uint8_t> payload;
-    RangeEncoder enc(&payload);
     const int kind = step == 1 ? kResidualFinest : kResidualLevel;
-    for (size_t i = 0; i < rec.vertices.size(); ++i) {
-      const uint32_t v = rec.vertices[i];
-      const uint32_t* link = rec.links.data() + rec.link_offsets[i];
-      const uint32_t m = rec.link_offsets[i + 1] - rec.link_offsets[i];
-      PredictAverage(link, m, q.data(), K, pred.data());
-      int32_t* rv = res.data() + size_t(v) * K;
-      quantize(v, pred.data(), rv);
-      refs.resize(m);
-      for (uint32_t j = 0; j < m; ++j) refs[j] = res.data() + size_t(link[j]) * K;
-      model.Encode(&enc, kind, rv, refs.data(), int(m));
-      if (want_histogram) {
-        for (uint32_t k = 0; k < K; ++k) out.histogram[rv[k]]++;
+    // Each correction strength is tried on copies; the smallest section is kept (spec A.8.3).
+    const Adjacency& coarser = an.adjacency[step];
+    std::vector<uint8_t> best_payload;
+    std::vector<int32_t> best_q, best_res;
+    std::unique_ptr<CoefficientModel> best_model;
+    for (int alpha = 0; alpha <= kMaxLevelAlpha; ++alpha) {
+      std::vector<int32_t> q_try = q, res_try = res;
+      auto model_try = std::make_unique<CoefficientModel>(model);
+      std::vector<uint8_t> payload(1, uint8_t(alpha));
+      std::vector<uint8_t> coded;
+      RangeEncoder enc(&coded);
+      std::swap(q, q_try);
+      std::swap(res, res_try);
+      for (size_t i = 0; i < rec.vertices.size(); ++i) {
+        const uint32_t v = rec.vertices[i];
+        const uint32_t* link = rec.links.data() + rec.link_offsets[i];
+        const uint32_t m = rec.link_offsets[i + 1] - rec.link_offsets[i];
+        PredictLevel(link, m, q.data(), K, coarser, alpha, pred.data());
+        int32_t* rv = res.data() + size_t(v) * K;
+        quantize(v, pred.data(), rv);
+        refs.resize(m);
+        for (uint32_t j = 0; j < m; ++j) refs[j] = res.data() + size_t(link[j]) * K;
+        model_try->Encode(&enc, kind, rv, refs.data(), int(m));
+      }
+      enc.Finish();
+      payload.insert(payload.end(), coded.begin(), coded.end());
+      std::swap(q, q_try);
+      std::swap(res, res_try);
+      if (best_payload.empty() || payload.size() < best_payload.size()) {
+        best_payload = std::move(payload);
+        best_q = std::move(q_try);
+        best_res = std::move(res_try);
+        best_model = std::move(model_try);
       }
     }
-    enc.Finish();
-    out.levels[step - 1] = FrameSection(kSectionLevel, uint8_t(step), payload);
+    q = std::move(best_q);
+    res = std::move(best_res);
+    model = *best_model;
+    if (want_histogram) {
+      for (uint32_t v : rec.vertices) {
+        for (uint32_t k = 0; k < K; ++k) out.histogram[res[size_t(v) * K + k]]++;
+      }
+    }
+    out.levels[step - 1] = FrameSection(kSectionLevel, uint8_t(step), best_payload);
   }
   return out;
 }
@@ -451,6 +478,7 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
     DecimationMesh m(V, mesh.triangles.data(), mesh.triangle_count());
     ReplayDecimation(&m, an.decimation, n);
     an.coarse_orders[n] = TraverseCoarse(m);
+    an.adjacency.push_back(BuildAdjacency(V, m.TrianglesAtStep(n)));
     an.grouping_sections[n] = EncodeGrouping(an.decimation, n);
   }
   // -1: the encoder picks the level count; N: exactly min(N, what decimation produced).
