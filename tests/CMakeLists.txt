@@ -21,6 +21,10 @@ morphpack_test(test_codec test_range_coder.cpp test_topology.cpp test_codec_roun
 target_link_libraries(test_codec PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
 target_include_directories(test_codec PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 
+# Decoder conformance vectors (conformance/vectors, spec A.13)
+morphpack_test(test_conformance_vectors test_conformance_vectors.cpp)
+target_link_libraries(test_conformance_vectors PRIVATE morphpack_conformance)
+
 # Frame-sequence I/O and metrics (lib/src/io, lib/src/metrics)
 morphpack_test(test_io_metrics test_io.cpp test_metrics.cpp)
 target_link_libraries(test_io_metrics PRIVATE morphpack_io morphpack_metrics)
@@ -31,3 +35,30 @@ foreach(_def MORPHPACK_HAVE_CGAL=1 MORPHPACK_HAVE_DRACO=1)
     target_compile_definitions(test_io_metrics PRIVATE ${_def})
   endif()
 endforeach()
+
+# glTF tools (gltf-tools/): the morphpack program run on real conversions.
+if(TARGET morphpack)
+  morphpack_test(test_gltf_tools test_gltf_tools.cpp)
+  find_package(nlohmann_json 3 QUIET)
+  if(nlohmann_json_FOUND)
+    target_link_libraries(test_gltf_tools PRIVATE nlohmann_json::nlohmann_json)
+  endif()
+  target_compile_definitions(test_gltf_tools PRIVATE MORPHPACK_TOOL="$<TARGET_FILE:morphpack>")
+  add_dependencies(test_gltf_tools morphpack)
+endif()
+
+# fuzz regressions
+# Replays every input of fuzz/regressions/<target>/ (inputs that once crashed a fuzz target,
+# see fuzz/README.md) through the fuzz targets' entry points, built with the normal compiler
+# and without libFuzzer. A build with MORPHPACK_FUZZ=ON gets the same test from fuzz/.
+if(NOT MORPHPACK_FUZZ)
+  set(_fuzz_dir ${PROJECT_SOURCE_DIR}/fuzz)
+  add_executable(fuzz_replay ${_fuzz_dir}/replay/replay_main.cpp ${_fuzz_dir}/replay/replay_container.cpp
+                 ${_fuzz_dir}/replay/replay_sections.cpp ${_fuzz_dir}/replay/replay_obj_off.cpp
+                 ${_fuzz_dir}/replay/replay_roundtrip.cpp)
+  target_link_libraries(fuzz_replay PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
+  target_include_directories(fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${_fuzz_dir})
+  target_compile_options(fuzz_replay PRIVATE ${MORPHPACK_WARNINGS})
+  add_test(NAME fuzz_regressions COMMAND fuzz_replay ${_fuzz_dir}/regressions)
+  set_tests_properties(fuzz_regressions PROPERTIES TIMEOUT 600)
+endif()
