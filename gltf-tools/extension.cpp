@@ -1,0 +1,232 @@
+// The mesh extension object: JSON in and out (extension.hpp, spec/README.md).
+#include "extension.hpp"
+
+#include <cmath>
+#include <set>
+
+namespace mpgltf {
+
+std::vector<int> MeshExtension::section_views() const {
+  std::vector<int> v = {header, basis, grouping, coarse};
+  v.insert(v.end(), levels.begin(), levels.end());
+  return v;
+}
+
+std::vector<int*> MeshExtension::accessor_refs() {
+  std::vector<int*> r;
+  for (int& a : vertex_maps) r.push_back(&a);
+  return r;
+}
+
+std::vector<int*> MeshExtension::view_refs() {
+  std::vector<int*> r = {&header, &basis, &grouping, &coarse};
+  for (int& l : levels) r.push_back(&l);
+  return r;
+}
+
+bool HasExtension(const tinygltf::Mesh& mesh) { return mesh.extensions.count(kExtensionName) > 0; }
+
+nlohmann::ordered_json ToJson(const MeshExtension& e) {
+  nlohmann::ordered_json o;
+  o["vertexCount"] = e.vertex_count;
+  o["frameCount"] = e.frame_count;
+  o["basisCount"] = e.basis_count;
+  o["levelCount"] = e.level_count;
+  o["sections"] = {{"header", e.header}, {"basis", e.basis}, {"grouping", e.grouping},
+                   {"coarse", e.coarse}, {"levels", e.levels}};
+  o["primitives"] = nlohmann::ordered_json::array();
+  for (int m : e.vertex_maps) {
+    nlohmann::ordered_json p = nlohmann::ordered_json::object();
+    if (m >= 0) p["vertexMap"] = m;
+    o["primitives"].push_back(p);
+  }
+  o["clips"] = nlohmann::ordered_json::array();
+  for (const ExtClip& c : e.clips)
+    o["clips"].push_back({{"animation", c.animation},
+                          {"sampler", c.sampler},
+                          {"firstFrame", c.first_frame},
+                          {"frameCount", c.frame_count}});
+  o["quantizationStep"] = e.step;
+  if (e.kg_error >= 0) o["kgError"] = e.kg_error;
+  if (e.max_error >= 0) o["maxError"] = e.max_error;
+  return o;
+}
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+struct Parser {
+  std::string where;
+  Status status;
+
+  bool Fail(const char* code, const std::string& what) {
+    if (status.ok()) status = Err(StatusCode::kParseError, std::string(code) + ": " + where + what);
+    return false;
+  }
+  static bool IsUint(const Json& v) {
+    if (v.is_number_unsigned()) return true;
+    if (v.is_number_integer()) return v.get<int64_t>() >= 0;
+    if (v.is_number_float()) {
+      double d = v.get<double>();
+      return d >= 0 && d == std::floor(d) && d < 4294967296.0;
+    }
+    return false;
+  }
+  bool Uint(const Json& o, const char* key, const std::string& path, uint32_t* out) {
+    if (!o.contains(key)) return Fail("EXT_PROPERTY_INVALID", path + "." + key + ": missing");
+    const Json& v = o[key];
+    if (!IsUint(v) || v.get<double>() > 4294967295.0)
+      return Fail("EXT_PROPERTY_INVALID", path + "." + key + ": not a non-negative integer");
+    *out = uint32_t(v.get<double>());
+    return true;
+  }
+  bool IndexValue(const Json& v, size_t limit, int* out, const char* code, const std::string& path) {
+    if (!IsUint(v)) return Fail("EXT_PROPERTY_INVALID", path + ": not an index");
+    double d = v.get<double>();
+    if (d >= double(limit)) return Fail(code, path + ": " + std::to_string(uint64_t(d)) + " out of range");
+    *out = int(d);
+    return true;
+  }
+  bool Index(const Json& o, const char* key, size_t limit, int* out, const char* code,
+             const std::string& path) {
+    if (!o.contains(key)) return Fail("EXT_PROPERTY_INVALID", path + "." + key + ": missing");
+    return IndexValue(o[key], limit, out, code, path + "." + key);
+  }
+};
+
+}  // namespace
+
+bool HasExtensionJson(const Document& doc, int mesh) {
+  const Json& j = doc.json;
+  return j.contains("meshes") && j["meshes"].is_array() && size_t(mesh) < j["meshes"].size() &&
+         j["meshes"][mesh].is_object() && j["meshes"][mesh].contains("extensions") &&
+         j["meshes"][mesh]["extensions"].is_object() &&
+         j["meshes"][mesh]["extensions"].contains(kExtensionName);
+}
+
+Status ParseExtension(const Document& doc, int mesh_index, MeshExtension* e) {
+  const tinygltf::Model& m = doc.model;
+  const tinygltf::Mesh& mesh = m.meshes[mesh_index];
+  Parser p;
+  p.where = doc.path + ": " + MeshName(m, mesh_index) + ".extensions." + kExtensionName;
+  *e = MeshExtension();
+  if (!HasExtensionJson(doc, mesh_index)) {
+    p.Fail("EXT_PROPERTY_INVALID", ": missing");
+    return p.status;
+  }
+  const Json& o = doc.json["meshes"][mesh_index]["extensions"][kExtensionName];
+  if (!o.is_object()) {
+    p.Fail("EXT_PROPERTY_INVALID", ": not an object");
+    return p.status;
+  }
+  p.Uint(o, "vertexCount", "", &e->vertex_count);
+  p.Uint(o, "frameCount", "", &e->frame_count);
+  p.Uint(o, "basisCount", "", &e->basis_count);
+  p.Uint(o, "levelCount", "", &e->level_count);
+  if (!p.status.ok()) return p.status;
+  if (e->vertex_count == 0 || e->frame_count == 0)
+    p.Fail("EXT_PROPERTY_INVALID", ": vertexCount and frameCount must be at least 1");
+  // SECTION_VIEW_INVALID, SECTION_COUNT_MISMATCH, SECTION_VIEW_SHARED
+  if (!o.contains("sections") || !o["sections"].is_object()) {
+    p.Fail("EXT_PROPERTY_INVALID", ".sections: missing or not an object");
+    return p.status;
+  }
+  const Json& s = o["sections"];
+  size_t nv = m.bufferViews.size();
+  p.Index(s, "header", nv, &e->header, "SECTION_VIEW_INVALID", ".sections");
+  p.Index(s, "basis", nv, &e->basis, "SECTION_VIEW_INVALID", ".sections");
+  p.Index(s, "grouping", nv, &e->grouping, "SECTION_VIEW_INVALID", ".sections");
+  p.Index(s, "coarse", nv, &e->coarse, "SECTION_VIEW_INVALID", ".sections");
+  if (!s.contains("levels") || !s["levels"].is_array()) {
+    p.Fail("EXT_PROPERTY_INVALID", ".sections.levels: missing or not an array");
+    return p.status;
+  }
+  const Json& lv = s["levels"];
+  if (lv.size() != e->level_count)
+    p.Fail("SECTION_COUNT_MISMATCH", ".sections.levels: " + std::to_string(lv.size()) +
+                                         " views for levelCount " + std::to_string(e->level_count));
+  for (size_t i = 0; i < lv.size() && p.status.ok(); ++i) {
+    int v = -1;
+    p.IndexValue(lv[i], nv, &v, "SECTION_VIEW_INVALID", ".sections.levels[" + std::to_string(i) + "]");
+    e->levels.push_back(v);
+  }
+  if (!p.status.ok()) return p.status;
+  std::set<int> seen;
+  for (int v : e->section_views()) {
+    if (!seen.insert(v).second)
+      p.Fail("SECTION_VIEW_SHARED", ".sections: bufferViews[" + std::to_string(v) + "] used twice");
+    const tinygltf::BufferView& bv = m.bufferViews[v];
+    if (bv.byteStride != 0 || bv.target != 0)
+      p.Fail("SECTION_VIEW_INVALID", ".sections: bufferViews[" + std::to_string(v) +
+                                         "] has byteStride or target");
+  }
+  // PRIMITIVE_COUNT_MISMATCH, VERTEX_MAP_INVALID (the JSON part)
+  if (!o.contains("primitives") || !o["primitives"].is_array()) {
+    p.Fail("EXT_PROPERTY_INVALID", ".primitives: missing or not an array");
+    return p.status;
+  }
+  const Json& pr = o["primitives"];
+  if (pr.size() != mesh.primitives.size())
+    p.Fail("PRIMITIVE_COUNT_MISMATCH", ".primitives: " + std::to_string(pr.size()) +
+                                           " entries, the mesh has " +
+                                           std::to_string(mesh.primitives.size()) + " primitives");
+  for (size_t i = 0; i < pr.size() && p.status.ok(); ++i) {
+    const Json& po = pr[i];
+    std::string path = ".primitives[" + std::to_string(i) + "]";
+    if (!po.is_object()) {
+      p.Fail("EXT_PROPERTY_INVALID", path + ": not an object");
+      break;
+    }
+    int map = -1;
+    if (po.contains("vertexMap")) p.Index(po, "vertexMap", m.accessors.size(), &map, "VERTEX_MAP_INVALID", path);
+    e->vertex_maps.push_back(map);
+  }
+  // CLIP_SAMPLER_INVALID, CLIP_RANGE_INVALID, CLIP_DUPLICATE (the JSON part)
+  if (!o.contains("clips") || !o["clips"].is_array() || o["clips"].empty()) {
+    p.Fail("EXT_PROPERTY_INVALID", ".clips: missing, empty or not an array");
+    return p.status;
+  }
+  const Json& cl = o["clips"];
+  std::set<std::pair<int, int>> samplers;
+  for (size_t i = 0; i < cl.size() && p.status.ok(); ++i) {
+    const Json& co = cl[i];
+    std::string path = ".clips[" + std::to_string(i) + "]";
+    if (!co.is_object()) {
+      p.Fail("EXT_PROPERTY_INVALID", path + ": not an object");
+      break;
+    }
+    ExtClip c;
+    if (!p.Index(co, "animation", m.animations.size(), &c.animation, "CLIP_SAMPLER_INVALID", path)) break;
+    if (!p.Index(co, "sampler", m.animations[c.animation].samplers.size(), &c.sampler,
+                 "CLIP_SAMPLER_INVALID", path))
+      break;
+    if (!samplers.insert({c.animation, c.sampler}).second)
+      p.Fail("CLIP_DUPLICATE", path + ": the sampler is listed twice");
+    p.Uint(co, "firstFrame", path, &c.first_frame);
+    p.Uint(co, "frameCount", path, &c.frame_count);
+    if (p.status.ok() && (c.frame_count == 0 || c.first_frame >= e->frame_count ||
+                          c.frame_count > e->frame_count - c.first_frame))
+      p.Fail("CLIP_RANGE_INVALID", path + ": frames " + std::to_string(c.first_frame) + " + " +
+                                       std::to_string(c.frame_count) + " outside frameCount " +
+                                       std::to_string(e->frame_count));
+    e->clips.push_back(c);
+  }
+  if (!p.status.ok()) return p.status;
+  if (!o.contains("quantizationStep") || !o["quantizationStep"].is_number() ||
+      !(o["quantizationStep"].get<double>() > 0))
+    p.Fail("EXT_PROPERTY_INVALID", ".quantizationStep: missing or not a positive number");
+  else
+    e->step = o["quantizationStep"].get<double>();
+  for (const char* key : {"kgError", "maxError"}) {
+    if (!o.contains(key)) continue;
+    const Json& v = o[key];
+    if (!v.is_number() || !(v.get<double>() >= 0))
+      p.Fail("EXT_PROPERTY_INVALID", std::string(".") + key + ": not a non-negative number");
+    else
+      (std::string(key) == "kgError" ? e->kg_error : e->max_error) = v.get<double>();
+  }
+  return p.status;
+}
+
+}  // namespace mpgltf

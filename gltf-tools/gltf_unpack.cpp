@@ -1,0 +1,421 @@
+// Decoding EXT_morph_pca_compression into standard glTF (gltf_unpack.hpp).
+#include "gltf_unpack.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
+
+#include "weld.hpp"
+
+namespace mpgltf {
+namespace {
+
+const unsigned char* ViewBytes(const tinygltf::Model& m, int view, size_t* size) {
+  const tinygltf::BufferView& bv = m.bufferViews[view];
+  *size = bv.byteLength;
+  return m.buffers[bv.buffer].data.data() + bv.byteOffset;
+}
+
+struct DecoderDeleter {
+  void operator()(mpk_decoder* d) const { mpk_decoder_destroy(d); }
+};
+
+std::string MpkError(mpk_result r, const mpk_decoder* d) {
+  std::string s = mpk_result_string(r);
+  if (d && mpk_decoder_last_message(d)[0]) s += std::string(" (") + mpk_decoder_last_message(d) + ")";
+  return s;
+}
+
+}  // namespace
+
+Status DecodeMeshExtension(const Document& doc, int mesh_index, const MeshExtension& e, int levels,
+                           bool check_targets, DecodedMesh* out) {
+  const tinygltf::Model& m = doc.model;
+  const tinygltf::Mesh& mesh = m.meshes[mesh_index];
+  std::string where = doc.path + ": " + MeshName(m, mesh_index);
+  auto fail = [&](const char* code, const std::string& what) {
+    return Err(StatusCode::kParseError, std::string(code) + ": " + where + what);
+  };
+  *out = DecodedMesh();
+  // Header first: everything else is checked against it.
+  size_t hsize = 0;
+  const unsigned char* hbytes = ViewBytes(m, e.header, &hsize);
+  mpk_result r = mpk_read_header(hbytes, hsize, &out->info);
+  if (r != MPK_OK) return fail("STREAM_INVALID", ".sections.header: " + MpkError(r, nullptr));
+  const mpk_info& info = out->info;
+  if (info.vertex_count != e.vertex_count || info.frame_count != e.frame_count ||
+      info.basis_count != e.basis_count || info.level_count != e.level_count)
+    return fail("HEADER_MISMATCH",
+                ": extension says V=" + std::to_string(e.vertex_count) + " F=" +
+                    std::to_string(e.frame_count) + " K=" + std::to_string(e.basis_count) +
+                    " n=" + std::to_string(e.level_count) + ", the header V=" +
+                    std::to_string(info.vertex_count) + " F=" + std::to_string(info.frame_count) +
+                    " K=" + std::to_string(info.basis_count) + " n=" + std::to_string(info.level_count));
+  if (std::fabs(double(info.coefficient_step) - e.step) > 1e-6 * e.step)
+    return fail("STEP_MISMATCH", ".quantizationStep " + std::to_string(e.step) +
+                                     " differs from the header's " +
+                                     std::to_string(info.coefficient_step));
+  const uint32_t K = info.basis_count, F = info.frame_count, V = info.vertex_count;
+  const uint32_t T = 3 * K + 3;
+  // Primitives: vertex maps and triangles (rules PRIMITIVE_MODE_NOT_TRIANGLES, VERTEX_MAP_*).
+  std::vector<std::vector<uint32_t>> tris;
+  uint64_t offset = 0;  // codec vertex of a primitive's vertex 0 when its vertexMap is omitted
+  for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+    const tinygltf::Primitive& p = mesh.primitives[pi];
+    std::string pw = ".primitives[" + std::to_string(pi) + "]";
+    if (p.mode != -1 && p.mode != TINYGLTF_MODE_TRIANGLES)
+      return fail("PRIMITIVE_MODE_NOT_TRIANGLES", pw + ".mode: " + std::to_string(p.mode));
+    auto pos = p.attributes.find("POSITION");
+    if (pos == p.attributes.end()) return fail("TARGET_LAYOUT_INVALID", pw + ": no POSITION");
+    size_t n = 0;
+    Status s = AccessorCount(m, pos->second, where + pw + ".attributes.POSITION", &n);
+    if (!s.ok()) return s;
+    std::vector<uint32_t> map;
+    if (e.vertex_maps[pi] >= 0) {
+      const tinygltf::Accessor& a = m.accessors[e.vertex_maps[pi]];
+      if (a.type != TINYGLTF_TYPE_SCALAR || a.normalized || a.sparse.isSparse ||
+          a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT || a.count != n)
+        return fail("VERTEX_MAP_INVALID",
+                    pw + ".vertexMap: must be an unsigned integer SCALAR accessor with count " +
+                        std::to_string(n) + " (POSITION count)");
+      s = ReadIndices(m, e.vertex_maps[pi], V, where + ".extensions." + kExtensionName + pw + ".vertexMap", &map);
+      if (!s.ok()) return fail("VERTEX_MAP_OUT_OF_RANGE", ": " + s.message);
+    } else {
+      if (offset + n > V)
+        return fail("VERTEX_MAP_OUT_OF_RANGE",
+                    pw + ": no vertexMap, and the POSITION counts of primitives 0.." +
+                        std::to_string(pi) + " add up to " + std::to_string(offset + n) +
+                        ", more than vertexCount " + std::to_string(V));
+      map.resize(n);
+      for (uint32_t i = 0; i < n; ++i) map[i] = uint32_t(offset + i);
+    }
+    offset += n;
+    std::vector<uint32_t> t;
+    if (p.indices >= 0) {
+      s = ReadIndices(m, p.indices, uint32_t(n), where + pw + ".indices", &t);
+      if (!s.ok()) return s;
+    } else {
+      t.resize(n);
+      for (uint32_t i = 0; i < n; ++i) t[i] = i;
+    }
+    if (t.size() % 3) return fail("PRIMITIVE_MODE_NOT_TRIANGLES", pw + ": index count not a multiple of 3");
+    tris.push_back(std::move(t));
+    out->vertex_maps.push_back(std::move(map));
+    if (check_targets) {
+      if (p.targets.size() != T)
+        return fail("TARGET_LAYOUT_INVALID", pw + ".targets: " + std::to_string(p.targets.size()) +
+                                                 " targets, expected 3K+3 = " + std::to_string(T));
+      for (size_t ti = 0; ti < T; ++ti) {
+        auto tp = p.targets[ti].find("POSITION");
+        if (p.targets[ti].size() != 1 || tp == p.targets[ti].end() || tp->second < 0 ||
+            tp->second >= int(m.accessors.size()))
+          return fail("TARGET_LAYOUT_INVALID", pw + ".targets[" + std::to_string(ti) +
+                                                   "]: must hold exactly a valid POSITION");
+        const tinygltf::Accessor& a = m.accessors[tp->second];
+        if (a.type != TINYGLTF_TYPE_VEC3 || a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT ||
+            a.count != n)
+          return fail("TARGET_LAYOUT_INVALID", pw + ".targets[" + std::to_string(ti) +
+                                                   "].POSITION: must be VEC3 FLOAT with count " +
+                                                   std::to_string(n));
+      }
+    }
+  }
+  uint32_t dropped = 0;
+  out->triangles = WeldedTriangles(tris, out->vertex_maps, &dropped);
+  if (out->triangles.size() / 3 != info.triangle_count)
+    return fail("TRIANGLE_COUNT_MISMATCH",
+                ": the primitives give " + std::to_string(out->triangles.size() / 3) +
+                    " welded triangles, the header says " + std::to_string(info.triangle_count));
+  // Clips (CLIP_SAMPLER_INVALID; output layout with check_targets).
+  for (size_t ci = 0; ci < e.clips.size(); ++ci) {
+    const ExtClip& c = e.clips[ci];
+    std::string cw = ".extensions." + std::string(kExtensionName) + ".clips[" + std::to_string(ci) + "]";
+    const tinygltf::Animation& an = m.animations[c.animation];
+    const tinygltf::AnimationSampler& s = an.samplers[c.sampler];
+    if (s.interpolation != "LINEAR" && s.interpolation != "STEP")
+      return fail("CLIP_SAMPLER_INVALID", cw + ": sampler interpolation must be LINEAR or STEP");
+    size_t n = 0;
+    Status st = AccessorCount(m, s.input, where + cw + " input", &n);
+    if (!st.ok()) return st;
+    if (n != c.frame_count)
+      return fail("CLIP_SAMPLER_INVALID", cw + ": sampler input has " + std::to_string(n) +
+                                              " times for frameCount " + std::to_string(c.frame_count));
+    for (const tinygltf::AnimationChannel& ch : an.channels)
+      if (ch.sampler == c.sampler &&
+          (ch.target_path != "weights" || ch.target_node < 0 || ch.target_node >= int(m.nodes.size()) ||
+           m.nodes[ch.target_node].mesh != mesh_index))
+        return fail("CLIP_SAMPLER_INVALID", cw + ": the sampler drives a channel that is not the "
+                                                "weights of a node instancing this mesh");
+    if (check_targets) {
+      st = AccessorCount(m, s.output, where + cw + " output", &n);
+      if (!st.ok()) return st;
+      const tinygltf::Accessor& a = m.accessors[s.output];
+      if (n != size_t(c.frame_count) * T || a.type != TINYGLTF_TYPE_SCALAR ||
+          a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+        return fail("CLIP_OUTPUT_INVALID", cw + ": sampler output must be SCALAR FLOAT with count "
+                                               "frameCount * (3K+3) = " +
+                                               std::to_string(size_t(c.frame_count) * T));
+    }
+  }
+  // The stream (STREAM_INVALID).
+  mpk_decoder* raw = nullptr;
+  r = mpk_decoder_create(hbytes, hsize, out->triangles.data(), out->triangles.size(), &raw);
+  std::unique_ptr<mpk_decoder, DecoderDeleter> dec(raw);
+  if (r != MPK_OK) return fail("STREAM_INVALID", ".sections.header: " + MpkError(r, raw));
+  std::vector<std::pair<std::string, int>> order = {
+      {"basis", e.basis}, {"grouping", e.grouping}, {"coarse", e.coarse}};
+  size_t level_limit = levels < 0 ? e.levels.size() : std::min<size_t>(size_t(levels), e.levels.size());
+  for (size_t i = 0; i < level_limit; ++i)
+    order.push_back({"levels[" + std::to_string(i) + "]", e.levels[i]});
+  for (const auto& sec : order) {
+    size_t size = 0;
+    const unsigned char* bytes = ViewBytes(m, sec.second, &size);
+    r = mpk_decoder_add_section(dec.get(), bytes, size);
+    if (r != MPK_OK) return fail("STREAM_INVALID", ".sections." + sec.first + ": " + MpkError(r, dec.get()));
+  }
+  out->levels_decoded = uint32_t(level_limit);
+  out->mean.resize(size_t(3) * F);
+  out->basis.resize(size_t(K) * 3 * F);
+  out->coefficients.resize(size_t(V) * K);
+  r = mpk_decoder_get_basis(dec.get(), out->mean.data(), out->basis.data());
+  if (r == MPK_OK && K > 0) r = mpk_decoder_get_coefficients(dec.get(), out->coefficients.data(), K);
+  if (r == MPK_OK && K > 0) {  // integers also for unrefined levels (spec A.8.5)
+    out->quantized.resize(size_t(V) * K);
+    r = mpk_decoder_get_quantized(dec.get(), out->quantized.data(), out->quantized.size());
+  }
+  if (r != MPK_OK) return fail("STREAM_INVALID", ": " + MpkError(r, dec.get()));
+  return Status::Ok();
+}
+
+void DecodedFrame(const DecodedMesh& d, uint32_t g, std::vector<float>* out) {
+  const uint32_t K = d.info.basis_count, F = d.info.frame_count, V = d.info.vertex_count;
+  out->resize(size_t(V) * 3);
+  for (uint32_t v = 0; v < V; ++v)
+    for (uint32_t a = 0; a < 3; ++a) {
+      double p = d.mean[size_t(a) * F + g];
+      for (uint32_t k = 0; k < K; ++k)
+        p += double(d.coefficients[size_t(v) * K + k]) * d.basis[size_t(k) * 3 * F + size_t(a) * F + g];
+      (*out)[size_t(v) * 3 + a] = float(p);
+    }
+}
+
+void ApplyDecoded(tinygltf::Model* m, int mesh_index, const MeshExtension& e, const DecodedMesh& d,
+                  bool with_data) {
+  const uint32_t K = d.info.basis_count, F = d.info.frame_count;
+  const uint32_t T = 3 * K + 3;
+  const double step = d.info.coefficient_step;
+  // Target values: the quantized integers q_vk (exact in float32 below 2^24: short JSON
+  // min/max, and fallback data that compresses well under gzip).
+  auto target_value = [&](uint32_t v, uint32_t k) -> float {
+    size_t i = size_t(v) * K + k;
+    return d.quantized.empty() ? float(double(d.coefficients[i]) / step) : float(d.quantized[i]);
+  };
+  std::vector<float> frame0;
+  DecodedFrame(d, 0, &frame0);
+  tinygltf::Mesh& mesh = m->meshes[mesh_index];
+  for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+    const std::vector<uint32_t>& map = d.vertex_maps[pi];
+    size_t n = map.size();
+    std::vector<float> base(n * 3), target(n * 3);
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) base[i * 3 + a] = frame0[size_t(map[i]) * 3 + a];
+    tinygltf::Primitive& p = mesh.primitives[pi];
+    p.attributes["POSITION"] =
+        AddFloatAccessor(m, with_data ? base.data() : nullptr, n, TINYGLTF_TYPE_VEC3, base.data(),
+                         TINYGLTF_TARGET_ARRAY_BUFFER);
+    p.targets.assign(T, {});
+    for (uint32_t t = 0; t < T; ++t) {
+      std::fill(target.begin(), target.end(), 0.0f);
+      uint32_t axis = t % 3;
+      for (size_t i = 0; i < n; ++i)
+        target[i * 3 + axis] = t < 3 * K ? target_value(map[i], t / 3) : 1.0f;
+      p.targets[t]["POSITION"] = AddFloatAccessor(m, with_data ? target.data() : nullptr, n,
+                                                  TINYGLTF_TYPE_VEC3, target.data(),
+                                                  TINYGLTF_TARGET_ARRAY_BUFFER);
+    }
+  }
+  for (const ExtClip& c : e.clips) {
+    std::vector<float> w(size_t(c.frame_count) * T);
+    for (uint32_t j = 0; j < c.frame_count; ++j) {
+      uint32_t g = c.first_frame + j;
+      float* dst = w.data() + size_t(j) * T;
+      for (uint32_t k = 0; k < K; ++k)
+        for (uint32_t a = 0; a < 3; ++a) {
+          const float* b = d.basis.data() + size_t(k) * 3 * F + size_t(a) * F;
+          dst[3 * k + a] = float(step * (double(b[g]) - double(b[0])));
+        }
+      for (uint32_t a = 0; a < 3; ++a) dst[3 * K + a] = d.mean[size_t(a) * F + g] - d.mean[size_t(a) * F];
+    }
+    m->animations[c.animation].samplers[c.sampler].output =
+        AddFloatAccessor(m, with_data ? w.data() : nullptr, w.size(), TINYGLTF_TYPE_SCALAR);
+  }
+  mesh.weights.assign(T, 0.0);
+  for (tinygltf::Node& node : m->nodes)
+    if (node.mesh == mesh_index && !node.weights.empty()) node.weights.assign(T, 0.0);
+}
+
+Status CheckDocumentRules(const Document& doc, const std::vector<std::pair<int, MeshExtension>>& exts,
+                          const std::vector<DecodedMesh>& decoded) {
+  const tinygltf::Model& m = doc.model;
+  auto fail = [&](const char* code, const std::string& what) {
+    return Err(StatusCode::kParseError, std::string(code) + ": " + doc.path + ": " + what);
+  };
+  if (exts.empty()) return Status::Ok();
+  auto in = [](const std::vector<std::string>& v) {
+    return std::find(v.begin(), v.end(), std::string(kExtensionName)) != v.end();
+  };
+  if (!in(m.extensionsUsed)) return fail("EXT_NOT_DECLARED", "extensionsUsed lacks " + std::string(kExtensionName));
+  const bool required = in(m.extensionsRequired);
+  // R5: section views used once, and by nothing else.
+  std::map<int, std::string> users;
+  for (size_t i = 0; i < m.accessors.size(); ++i) {
+    const tinygltf::Accessor& a = m.accessors[i];
+    for (int v : {a.bufferView, a.sparse.isSparse ? a.sparse.indices.bufferView : -1,
+                  a.sparse.isSparse ? a.sparse.values.bufferView : -1})
+      if (v >= 0) users[v] = "accessors[" + std::to_string(i) + "]";
+  }
+  for (size_t i = 0; i < m.images.size(); ++i)
+    if (m.images[i].bufferView >= 0) users[m.images[i].bufferView] = "images[" + std::to_string(i) + "]";
+  for (const auto& pe : exts)
+    for (int v : pe.second.section_views()) {
+      auto it = users.find(v);
+      if (it != users.end())
+        return fail("SECTION_VIEW_SHARED", MeshName(m, pe.first) + ": bufferViews[" + std::to_string(v) +
+                                               "] is a section and also used by " + it->second);
+      users[v] = MeshName(m, pe.first) + " sections";
+    }
+  for (size_t ei = 0; ei < exts.size(); ++ei) {
+    const int mi = exts[ei].first;
+    const MeshExtension& e = exts[ei].second;
+    const DecodedMesh& d = decoded[ei];
+    const std::string mw = MeshName(m, mi);
+    const size_t T = 3 * size_t(e.basis_count) + 3;
+    // R19: every weights channel of a node instancing the mesh is a listed clip.
+    for (size_t a = 0; a < m.animations.size(); ++a)
+      for (size_t c = 0; c < m.animations[a].channels.size(); ++c) {
+        const tinygltf::AnimationChannel& ch = m.animations[a].channels[c];
+        if (ch.target_path != "weights" || ch.target_node < 0 || ch.target_node >= int(m.nodes.size()) ||
+            m.nodes[ch.target_node].mesh != mi)
+          continue;
+        bool listed = false;
+        for (const ExtClip& cl : e.clips) listed |= cl.animation == int(a) && cl.sampler == ch.sampler;
+        if (!listed)
+          return fail("WEIGHTS_CHANNEL_UNLISTED", "animations[" + std::to_string(a) + "].channels[" +
+                                                      std::to_string(c) + "] drives " + mw +
+                                                      " with a sampler not in its clips");
+      }
+    // R20: default weights.
+    auto zeros = [&](const std::vector<double>& w) {
+      if (w.empty()) return true;
+      if (w.size() != T) return false;
+      for (double x : w)
+        if (x != 0.0) return false;
+      return true;
+    };
+    if (!zeros(m.meshes[mi].weights)) return fail("DEFAULT_WEIGHTS_INVALID", mw + ".weights: must be 3K+3 zeros");
+    for (size_t n = 0; n < m.nodes.size(); ++n)
+      if (m.nodes[n].mesh == mi && !zeros(m.nodes[n].weights))
+        return fail("DEFAULT_WEIGHTS_INVALID", "nodes[" + std::to_string(n) + "].weights: must be 3K+3 zeros");
+    // R2, R22, R23: compare with the decoded form computed here.
+    tinygltf::Model ref;
+    ref.meshes = m.meshes;
+    ref.animations = m.animations;
+    ref.nodes = m.nodes;
+    ApplyDecoded(&ref, mi, e, d, true);
+    std::vector<std::pair<int, int>> pairs;  // (file accessor, reference accessor)
+    std::vector<std::string> names;
+    std::vector<bool> exact;
+    for (size_t pi = 0; pi < m.meshes[mi].primitives.size(); ++pi) {
+      const tinygltf::Primitive& fp = m.meshes[mi].primitives[pi];
+      const tinygltf::Primitive& rp = ref.meshes[mi].primitives[pi];
+      std::string pw = mw + ".primitives[" + std::to_string(pi) + "]";
+      pairs.push_back({fp.attributes.at("POSITION"), rp.attributes.at("POSITION")});
+      names.push_back(pw + ".attributes.POSITION");
+      exact.push_back(false);
+      for (size_t t = 0; t < T; ++t) {
+        pairs.push_back({fp.targets[t].at("POSITION"), rp.targets[t].at("POSITION")});
+        names.push_back(pw + ".targets[" + std::to_string(t) + "].POSITION");
+        exact.push_back(true);
+      }
+    }
+    size_t position_pairs = pairs.size();
+    for (const ExtClip& c : e.clips) {
+      pairs.push_back({m.animations[c.animation].samplers[c.sampler].output,
+                       ref.animations[c.animation].samplers[c.sampler].output});
+      names.push_back("animations[" + std::to_string(c.animation) + "].samplers[" + std::to_string(c.sampler) + "].output");
+      exact.push_back(false);
+    }
+    auto close = [](double a, double b, bool ex) {
+      return ex ? float(a) == float(b) : std::fabs(a - b) <= std::ldexp(1.0, -16) * (1.0 + std::fabs(b));
+    };
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const tinygltf::Accessor& fa = m.accessors[pairs[i].first];
+      const tinygltf::Accessor& ra = ref.accessors[pairs[i].second];
+      if (fa.bufferView < 0 && !fa.sparse.isSparse && !required)
+        return fail("EXT_REQUIRED_WITHOUT_FALLBACK",
+                    names[i] + " has no bufferView, but the extension is not in extensionsRequired");
+      if (i < position_pairs) {
+        bool ok = fa.minValues.size() == 3 && fa.maxValues.size() == 3;
+        for (size_t c = 0; ok && c < 3; ++c)
+          ok = close(fa.minValues[c], ra.minValues[c], exact[i]) && close(fa.maxValues[c], ra.maxValues[c], exact[i]);
+        if (!ok) return fail("MIN_MAX_MISMATCH", names[i] + ": min/max differ from the decoded data's bounds");
+      }
+      if (fa.bufferView < 0) continue;
+      std::vector<float> got, want;
+      Status s = ReadFloats(m, pairs[i].first, 0, doc.path + ": " + names[i], &got);
+      if (!s.ok()) return s;
+      const tinygltf::Buffer& rb = ref.buffers[ref.bufferViews[ra.bufferView].buffer];
+      want.resize(rb.data.size() / sizeof(float));
+      std::memcpy(want.data(), rb.data.data(), want.size() * sizeof(float));
+      if (got.size() != want.size())
+        return fail("FALLBACK_MISMATCH", names[i] + ": element count differs from the decoded form");
+      for (size_t k = 0; k < got.size(); ++k)
+        if (!close(got[k], want[k], exact[i]))
+          return fail("FALLBACK_MISMATCH", names[i] + ": value " + std::to_string(k) + " is " +
+                                               std::to_string(got[k]) + ", the decoded form has " +
+                                               std::to_string(want[k]));
+    }
+  }
+  return Status::Ok();
+}
+
+Status ParseAllExtensions(const Document& doc, std::vector<std::pair<int, MeshExtension>>* out) {
+  for (size_t i = 0; i < doc.model.meshes.size(); ++i) {
+    if (!HasExtension(doc.model.meshes[i])) continue;
+    MeshExtension e;
+    Status s = ParseExtension(doc, int(i), &e);
+    if (!s.ok()) return s;
+    out->push_back({int(i), std::move(e)});
+  }
+  return Status::Ok();
+}
+
+Status UnpackDocument(Document* doc, int levels, std::vector<std::string>* notes) {
+  std::vector<std::pair<int, MeshExtension>> exts;
+  Status s = ParseAllExtensions(*doc, &exts);
+  if (!s.ok()) return s;
+  if (exts.empty() && notes)
+    notes->push_back(doc->path + ": no mesh uses " + std::string(kExtensionName) +
+                     "; written unchanged");
+  for (auto& pe : exts) {
+    DecodedMesh d;
+    s = DecodeMeshExtension(*doc, pe.first, pe.second, levels, true, &d);
+    if (!s.ok()) return s;
+    ApplyDecoded(&doc->model, pe.first, pe.second, d, true);
+    doc->model.meshes[pe.first].extensions.erase(kExtensionName);
+    if (notes)
+      notes->push_back(MeshName(doc->model, pe.first) + ": " + std::to_string(d.levels_decoded) +
+                       " of " + std::to_string(pe.second.level_count) + " levels decoded");
+  }
+  auto drop = [](std::vector<std::string>* v) {
+    v->erase(std::remove(v->begin(), v->end(), std::string(kExtensionName)), v->end());
+  };
+  drop(&doc->model.extensionsUsed);
+  drop(&doc->model.extensionsRequired);
+  CompactBuffers(&doc->model, {}, {});
+  return Status::Ok();
+}
+
+}  // namespace mpgltf

@@ -1,0 +1,179 @@
+// pack: encoding morph-animated meshes into EXT_morph_pca_compression (gltf_write.hpp).
+#include "gltf_write.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "extension.hpp"
+#include "gltf_unpack.hpp"
+#include "weld.hpp"
+
+namespace mpgltf {
+namespace {
+
+struct ProgressState {
+  std::string label;
+  bool tty = false;
+  int last_percent = -1;
+  std::string last_phase;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+};
+
+void PrintProgress(double fraction, const char* phase, void* user) {
+  auto* st = static_cast<ProgressState*>(user);
+  int percent = int(std::clamp(fraction, 0.0, 1.0) * 100.0 + 0.5);
+  std::string ph = phase ? phase : "";
+  if (percent == st->last_percent && ph == st->last_phase) return;
+  // Not a terminal: one line per phase and per 10 %, so logs stay short.
+  if (!st->tty && ph == st->last_phase && percent / 10 == st->last_percent / 10) return;
+  st->last_percent = percent;
+  st->last_phase = ph;
+  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - st->start).count();
+  std::fprintf(stderr, st->tty ? "\r%s: %-12s %3d%% %6.1fs\x1b[K" : "%s: %s %d%% %.1fs\n",
+               st->label.c_str(), ph.c_str(), percent, secs);
+  std::fflush(stderr);
+}
+
+void EraseTargetNames(tinygltf::Mesh* mesh) {
+  // extras.targetNames names the source targets, which the decoded form replaces.
+  if (!mesh->extras.IsObject()) return;
+  auto& obj = mesh->extras.Get<tinygltf::Value::Object>();
+  obj.erase("targetNames");
+}
+
+}  // namespace
+
+Status PackDocument(Document* doc, const PackOptions& options, PackReport* report) {
+  std::vector<AnimatedMesh> meshes;
+  Status s = ReadAnimatedMeshes(*doc, options.read, &meshes, &report->warnings);
+  if (!s.ok()) return s;
+  tinygltf::Model& m = doc->model;
+  if (meshes.empty()) {
+    // Not an error: like gltfpack, the file is written with everything passed through.
+    report->warnings.push_back(doc->path + ": no mesh with morph-target animation (a weights "
+                               "channel driving a mesh with POSITION targets); nothing compressed");
+    CompactBuffers(&m, {}, {});
+    return Status::Ok();
+  }
+  std::vector<MeshExtension> exts(meshes.size());
+  for (size_t mi = 0; mi < meshes.size(); ++mi) {
+    const AnimatedMesh& am = meshes[mi];
+    std::string where = doc->path + ": " + MeshName(m, am.mesh);
+    WeldResult weld;
+    Weld(am, &weld);
+    uint32_t distinct = weld.vertex_count;
+    if (!ShouldWeld(am.gltf_vertex_count(), weld.vertex_count)) Concatenate(am, &weld);
+    morphpack::DynamicMesh dm;
+    dm.vertex_count = weld.vertex_count;
+    dm.frame_count = am.frame_count();
+    dm.triangles = weld.triangles;
+    dm.positions.resize(size_t(dm.vertex_count) * dm.frame_count * 3);
+    std::vector<float> frame;
+    for (uint32_t f = 0; f < dm.frame_count; ++f) {
+      EvaluateFrame(am, f, &frame);
+      float* dst = dm.frame(f);
+      for (uint32_t v = 0; v < dm.vertex_count; ++v)
+        for (int a = 0; a < 3; ++a) dst[v * 3 + a] = frame[size_t(weld.representative[v]) * 3 + a];
+    }
+    morphpack::EncoderOptions eo = options.encoder;
+    ProgressState ps;
+    ps.label = "pack " + MeshName(m, am.mesh);
+    ps.tty = isatty(2);
+    if (options.progress) {
+      eo.progress = PrintProgress;
+      eo.progress_user = &ps;
+    }
+    morphpack::EncodeResult result;
+    s = morphpack::Encode(dm, eo, &result);
+    if (options.progress && ps.tty && ps.last_percent >= 0) std::fprintf(stderr, "\n");
+    if (!s.ok()) return s.Wrap(where + ": encoding " + std::to_string(dm.vertex_count) +
+                               " welded vertices, " + std::to_string(dm.frame_count) + " frames");
+
+    MeshExtension& e = exts[mi];
+    e.vertex_count = dm.vertex_count;
+    e.frame_count = dm.frame_count;
+    e.basis_count = result.stats.basis_count;
+    e.level_count = result.stats.level_count;
+    e.step = result.stats.step;
+    e.kg_error = result.stats.kg_error;
+    e.max_error = result.stats.max_error;
+    for (const morphpack::EncodedSection& sec : result.sections) {
+      int view = AddBufferView(&m, sec.bytes.data(), sec.bytes.size());
+      switch (sec.kind) {
+        case morphpack::SectionKind::kHeader: e.header = view; break;
+        case morphpack::SectionKind::kBasis: e.basis = view; break;
+        case morphpack::SectionKind::kGrouping: e.grouping = view; break;
+        case morphpack::SectionKind::kCoarse: e.coarse = view; break;
+        case morphpack::SectionKind::kLevel: e.levels.push_back(view); break;
+      }
+    }
+    if (e.header < 0 || e.basis < 0 || e.grouping < 0 || e.coarse < 0 ||
+        e.levels.size() != e.level_count)
+      return Err(StatusCode::kInternal, where + ": the encoder returned an incomplete section list");
+    // Vertex maps; the concatenation map is not stored (spec: vertexMap omitted).
+    uint32_t offset = 0;
+    for (size_t pi = 0; pi < am.primitives.size(); ++pi) {
+      const std::vector<uint32_t>& map = weld.vertex_map[pi];
+      bool identity = true;
+      for (uint32_t i = 0; i < map.size() && identity; ++i) identity = map[i] == offset + i;
+      e.vertex_maps.push_back(identity ? -1 : AddIndexAccessor(&m, map, dm.vertex_count - 1, 0));
+      offset += am.primitives[pi].vertex_count;
+    }
+    // Clips: the sampler keeps its input when sampled at its keyframes; STEP stays STEP then.
+    for (const ClipData& c : am.clips) {
+      ExtClip ec;
+      ec.animation = c.animation;
+      ec.sampler = c.sampler;
+      ec.first_frame = c.first_frame;
+      ec.frame_count = uint32_t(c.times.size());
+      e.clips.push_back(ec);
+      tinygltf::AnimationSampler& smp = m.animations[c.animation].samplers[c.sampler];
+      if (!c.at_keyframes)
+        smp.input = AddFloatAccessor(&m, c.times.data(), c.times.size(), TINYGLTF_TYPE_SCALAR, c.times.data());
+      smp.interpolation = (c.at_keyframes && c.source_interpolation == "STEP") ? "STEP" : "LINEAR";
+    }
+    // Decode what was just written, through the same path a loader takes (this also checks
+    // the stream), and write the decoded form.
+    DecodedMesh decoded;
+    s = DecodeMeshExtension(*doc, am.mesh, e, -1, false, &decoded);
+    if (!s.ok()) return s.Wrap("pack: decoding the new stream failed");
+    ApplyDecoded(&m, am.mesh, e, decoded, !options.required);
+    EraseTargetNames(&m.meshes[am.mesh]);
+
+    MeshReport mr;
+    mr.mesh = am.mesh;
+    mr.name = m.meshes[am.mesh].name;
+    mr.gltf_vertices = am.gltf_vertex_count();
+    mr.welded_vertices = weld.vertex_count;
+    mr.distinct_trajectories = distinct;
+    mr.triangles = uint32_t(weld.triangles.size() / 3);
+    mr.dropped_triangles = weld.dropped_triangles;
+    mr.frames = dm.frame_count;
+    mr.clips = uint32_t(am.clips.size());
+    mr.primitives = uint32_t(am.primitives.size());
+    mr.stats = result.stats;
+    report->meshes.push_back(mr);
+  }
+  auto add = [](std::vector<std::string>* v) {
+    if (std::find(v->begin(), v->end(), kExtensionName) == v->end()) v->push_back(kExtensionName);
+  };
+  add(&m.extensionsUsed);
+  if (options.required) add(&m.extensionsRequired);
+  std::vector<int*> acc, views;
+  for (MeshExtension& e : exts) {
+    for (int* p : e.accessor_refs()) acc.push_back(p);
+    for (int* p : e.view_refs()) views.push_back(p);
+  }
+  CompactBuffers(&m, acc, views);
+  std::vector<std::pair<int, nlohmann::ordered_json>> objects;
+  for (size_t mi = 0; mi < meshes.size(); ++mi) objects.push_back({meshes[mi].mesh, ToJson(exts[mi])});
+  report->fixup = [objects](nlohmann::ordered_json* j) {
+    for (const auto& o : objects) (*j)["meshes"][o.first]["extensions"][kExtensionName] = o.second;
+  };
+  return Status::Ok();
+}
+
+}  // namespace mpgltf

@@ -1,0 +1,516 @@
+// The morphpack command-line tool, run as a program on real conversions (issue 3):
+// sample -> pack -> unpack round trips, every glTF of ../shared/data/gltf, and hostile input
+// that must fail with a message, a non-zero exit and no output file. When the Khronos
+// validator is installed (tools/node/node_modules/gltf-validator), outputs are validated too.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+const std::string kTool = MORPHPACK_TOOL;
+const std::string kData = MORPHPACK_SHARED_DATA;
+const std::string kSource = MORPHPACK_SOURCE_DIR;
+
+struct ToolRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << text;
+}
+
+bool Exists(const std::string& p) {
+  struct stat st;
+  return stat(p.c_str(), &st) == 0;
+}
+
+class GltfTools : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = (fs::temp_directory_path() / ("mp_gltf_" + std::to_string(getpid()) + "_" + info->name())).string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  std::string P(const std::string& name) const { return dir_ + "/" + name; }
+
+  // Runs the tool with `args` (already quoted where needed); stdout and stderr captured.
+  ToolRun Tool(const std::string& args) const {
+    ToolRun r;
+    std::string o = P(".stdout"), e = P(".stderr");
+    std::string cmd = Quote(kTool) + " " + args + " >" + Quote(o) + " 2>" + Quote(e);
+    int st = std::system(cmd.c_str());
+    r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+    r.out = ReadText(o);
+    r.err = ReadText(e);
+    return r;
+  }
+  json ToolJson(const std::string& args) const {
+    ToolRun r = Tool(args + " --json");
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+    json j = json::parse(r.out, nullptr, false);
+    EXPECT_FALSE(j.is_discarded()) << r.out;
+    return j;
+  }
+  // The Khronos validator's report, or null when it is not installed.
+  json Validate(const std::string& file) const {
+    std::string validator = kSource + "/tools/node/node_modules/gltf-validator/package.json";
+    if (!Exists(validator) || std::system("command -v node >/dev/null 2>&1") != 0) return nullptr;
+    std::string out = P(".validator.json");
+    std::string cmd = "node " + Quote(kSource + "/tools/validate.js") + " " + Quote(file) + " >" + Quote(out) + " 2>/dev/null";
+    int rc = std::system(cmd.c_str());
+    (void)rc;
+    json j = json::parse(ReadText(out), nullptr, false);
+    return j.is_discarded() ? json(nullptr) : j;
+  }
+  // No errors and no warnings (infos are explained by the spec: UNSUPPORTED_EXTENSION,
+  // UNUSED_OBJECT for the section buffer views).
+  void ExpectValid(const std::string& file) const {
+    json rep = Validate(file);
+    if (rep.is_null()) {
+      std::printf("[ skip validator ] gltf-validator not installed under %s/tools/node\n", kSource.c_str());
+      return;
+    }
+    EXPECT_EQ(rep["issues"]["numErrors"], 0) << file << ": " << rep["issues"]["messages"].dump(1);
+    EXPECT_EQ(rep["issues"]["numWarnings"], 0) << file << ": " << rep["issues"]["messages"].dump(1);
+  }
+  std::string dir_;
+};
+
+json GltfJson(const std::string& path) {
+  std::string bytes = ReadText(path);
+  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
+    uint32_t len = 0;
+    std::memcpy(&len, bytes.data() + 12, 4);
+    return json::parse(bytes.substr(20, len));
+  }
+  return json::parse(bytes);
+}
+
+// The model folders of ../shared/data/gltf and their main file.
+std::string ModelPath(const std::string& name) {
+  std::string p = kData + "/gltf/" + name + "/glTF/" + name + ".gltf";
+  return Exists(p) ? p : "";
+}
+
+#define SKIP_IF_MISSING(path, what)                                                  \
+  if ((path).empty() || !Exists(path)) {                                             \
+    GTEST_SKIP() << "shared data absent: " << kData << "/gltf/" << (what) << " not found"; \
+  }
+
+}  // namespace
+
+TEST_F(GltfTools, EveryCommandHasHelpAndExitsZero) {
+  for (const char* cmd : {"pack", "unpack", "info", "eval", "sample"}) {
+    ToolRun r = Tool(std::string(cmd) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << cmd;
+    EXPECT_NE(r.out.find("usage: morphpack"), std::string::npos) << cmd;
+  }
+  EXPECT_EQ(Tool("--help").exit_code, 0);
+  EXPECT_EQ(Tool("frobnicate").exit_code, 2);
+  EXPECT_EQ(Tool("pack --no-such-option x.glb -o y.glb").exit_code, 2);
+}
+
+TEST_F(GltfTools, SamplePackUnpackRoundTripWithinReportedError) {
+  ASSERT_EQ(Tool("sample --frames 40 --resolution 16 -o " + Quote(P("s.glb"))).exit_code, 0);
+  ExpectValid(P("s.glb"));
+  json pack = ToolJson("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.glb")));
+  ASSERT_EQ(pack["meshes"].size(), 1u);
+  double kg = pack["meshes"][0]["kgError"];
+  EXPECT_LE(kg, 0.1428 + 1e-9);
+  ExpectValid(P("p.glb"));
+
+  json info = ToolJson("info " + Quote(P("p.glb")));
+  ASSERT_EQ(info["meshes"].size(), 1u);
+  EXPECT_EQ(info["meshes"][0]["frames"], 40);
+  EXPECT_GT(info["meshes"][0]["bytes"]["stream"].get<size_t>(), 0u);
+
+  ASSERT_EQ(Tool("unpack " + Quote(P("p.glb")) + " -o " + Quote(P("u.glb"))).exit_code, 0);
+  ExpectValid(P("u.glb"));
+  json src = GltfJson(P("s.glb")), out = GltfJson(P("u.glb"));
+  EXPECT_FALSE(out.contains("extensionsUsed"));
+  ASSERT_EQ(out["meshes"].size(), 1u);
+  const json& sp = src["meshes"][0]["primitives"][0];
+  const json& op = out["meshes"][0]["primitives"][0];
+  for (auto& kv : sp["attributes"].items()) {
+    ASSERT_TRUE(op["attributes"].contains(kv.key())) << kv.key();
+    EXPECT_EQ(out["accessors"][op["attributes"][kv.key()].get<int>()]["count"],
+              src["accessors"][kv.value().get<int>()]["count"]);
+  }
+  EXPECT_EQ(out["animations"].size(), src["animations"].size());
+
+  json ev = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("u.glb")));
+  EXPECT_NEAR(ev["meshes"][0]["kgError"].get<double>(), kg, 1e-3);
+  EXPECT_LE(ev["meshes"][0]["maxError"].get<double>(), pack["meshes"][0]["maxError"].get<double>() * 1.01 + 1e-7);
+}
+
+TEST_F(GltfTools, RequiredHasNoFallbackAndDecodesTheSame) {
+  ASSERT_EQ(Tool("sample --frames 30 --resolution 12 -o " + Quote(P("s.glb"))).exit_code, 0);
+  json fb = ToolJson("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("f.glb")));
+  json rq = ToolJson("pack --quiet --required " + Quote(P("s.glb")) + " -o " + Quote(P("r.glb")));
+  EXPECT_LT(rq["bytes"].get<size_t>(), fb["bytes"].get<size_t>());
+  json j = GltfJson(P("r.glb"));
+  ASSERT_TRUE(j.contains("extensionsRequired"));
+  EXPECT_EQ(j["extensionsRequired"][0], "EXT_morph_pca_compression");
+  ExpectValid(P("r.glb"));
+  json a = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("r.glb")));
+  json b = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("f.glb")));
+  EXPECT_NEAR(a["meshes"][0]["kgError"].get<double>(), b["meshes"][0]["kgError"].get<double>(), 1e-6);
+}
+
+TEST_F(GltfTools, UnpackToObjFramesKeepsVertexOrder) {
+  ASSERT_EQ(Tool("sample --frames 12 --resolution 10 -o " + Quote(P("s.glb"))).exit_code, 0);
+  ASSERT_EQ(Tool("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.glb"))).exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("p.glb")) + " -o " + Quote(P("frames/"))).exit_code, 0);
+  size_t n = 0;
+  for (auto& e : fs::directory_iterator(P("frames"))) n += e.path().extension() == ".obj";
+  EXPECT_EQ(n, 12u);
+  json ev = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("frames")));
+  EXPECT_LT(ev["meshes"][0]["kgError"].get<double>(), 0.2);
+}
+
+TEST_F(GltfTools, UnpackLevelByLevelRefines) {
+  ASSERT_EQ(Tool("sample --frames 10 --resolution 8 -o " + Quote(P("s.glb"))).exit_code, 0);
+  json pack = ToolJson("pack --quiet --required --levels 2 " + Quote(P("s.glb")) + " -o " + Quote(P("p.glb")));
+  uint32_t n = pack["meshes"][0]["levelCount"];
+  double previous = 1e9;
+  for (uint32_t level = 0; level <= n; ++level) {
+    std::string out = P("u" + std::to_string(level) + ".glb");
+    ASSERT_EQ(Tool("unpack --level " + std::to_string(level) + " " + Quote(P("p.glb")) + " -o " + Quote(out)).exit_code, 0);
+    ExpectValid(out);
+    double kg = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(out))["meshes"][0]["kgError"];
+    EXPECT_LE(kg, previous + 1e-9) << "level " << level;
+    previous = kg;
+  }
+  EXPECT_NEAR(previous, pack["meshes"][0]["kgError"].get<double>(), 1e-3);
+}
+
+TEST_F(GltfTools, ExtrasAndUnknownExtensionsPassThrough) {
+  ASSERT_EQ(Tool("sample --frames 6 --resolution 6 -o " + Quote(P("s.gltf"))).exit_code, 0);
+  json d = json::parse(ReadText(P("s.gltf")));
+  d["extras"] = {{"pipeline", "test"}, {"n", 3}};
+  d["meshes"][0]["extras"] = {{"targetNames", json::array({"a"})}, {"keep", true}};
+  d["nodes"][0]["extensions"]["VENDOR_thing"] = {{"value", 42}};
+  d["extensionsUsed"] = json::array({"VENDOR_thing"});
+  d["materials"] = json::array({{{"name", "m"}, {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}}}}});
+  d["meshes"][0]["primitives"][0]["material"] = 0;
+  WriteText(P("s.gltf"), d.dump());
+  ASSERT_EQ(Tool("pack --quiet " + Quote(P("s.gltf")) + " -o " + Quote(P("p.glb"))).exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("p.glb")) + " -o " + Quote(P("u.gltf"))).exit_code, 0);
+  for (const char* f : {"p.glb", "u.gltf"}) {
+    json o = GltfJson(P(f));
+    EXPECT_EQ(o["extras"]["pipeline"], "test") << f;
+    EXPECT_EQ(o["nodes"][0]["extensions"]["VENDOR_thing"]["value"], 42) << f;
+    EXPECT_EQ(o["meshes"][0]["extras"]["keep"], true) << f;
+    // targetNames named the source targets, which the decoded form replaces.
+    EXPECT_FALSE(o["meshes"][0]["extras"].contains("targetNames")) << f;
+    EXPECT_EQ(o["materials"][0]["name"], "m") << f;
+    EXPECT_EQ(o["meshes"][0]["primitives"][0]["material"], 0) << f;
+    bool vendor = false;
+    for (auto& e : o["extensionsUsed"]) vendor |= e == "VENDOR_thing";
+    EXPECT_TRUE(vendor) << f;
+  }
+}
+
+TEST_F(GltfTools, PackListOfFrameFiles) {
+  std::string dog = kData + "/small-off/dog_mesh";
+  SKIP_IF_MISSING(dog, "../small-off/dog_mesh");
+  std::vector<std::string> files;
+  for (auto& e : fs::directory_iterator(dog))
+    if (e.path().extension() == ".off") files.push_back(e.path().string());
+  ASSERT_GE(files.size(), 4u);
+  std::sort(files.begin(), files.end());
+  std::string args;
+  for (size_t i = 0; i < 4; ++i) args += " " + Quote(files[i]);
+  json pack = ToolJson("pack --quiet" + args + " -o " + Quote(P("dog.glb")));
+  EXPECT_EQ(pack["meshes"][0]["frames"], 4);
+}
+
+TEST_F(GltfTools, PackFrameFolder) {
+  std::string dance = kData + "/small-off/dance_mesh";
+  SKIP_IF_MISSING(dance, "../small-off/dance_mesh");
+  json pack = ToolJson("pack --quiet --required " + Quote(dance) + " -o " + Quote(P("d.glb")));
+  EXPECT_EQ(pack["meshes"][0]["frames"], 11);
+  ExpectValid(P("d.glb"));
+  json ev = ToolJson("eval " + Quote(dance) + " " + Quote(P("d.glb")));
+  EXPECT_NEAR(ev["meshes"][0]["kgError"].get<double>(), pack["meshes"][0]["kgError"].get<double>(), 1e-3);
+}
+
+// Issue 3's rate target: chickenCrossing, frames 0:350, --target-kg 0.1428, the whole .glb
+// (JSON included) at most the paper's 1.2455 bpfv, and eval against the frames confirms KG.
+TEST_F(GltfTools, ChickenCrossingWholeFileWithinPaperRate) {
+  std::string archive = kData + "/chickenCrossing.tar.xz";
+  if (!Exists(archive)) GTEST_SKIP() << "shared data absent: " << archive << " not found";
+  ASSERT_EQ(std::system(("tar -xJf " + Quote(archive) + " -C " + Quote(dir_)).c_str()), 0);
+  std::string frames = P("chickenCrossing");
+  json pack = ToolJson("pack --quiet --required --frames 0:350 --target-kg 0.1428 " + Quote(frames) + " -o " + Quote(P("c.glb")));
+  double fv = 350.0 * 3030.0;
+  size_t bytes = pack["bytes"];
+  std::printf("chickenCrossing 0:350: %zu bytes, %.4f bpfv (whole .glb), KG %.4f\n", bytes, 8.0 * bytes / fv,
+              pack["meshes"][0]["kgError"].get<double>());
+  EXPECT_LE(8.0 * bytes / fv, 1.2455);
+  json ev = ToolJson("eval --frames 0:350 " + Quote(frames) + " " + Quote(P("c.glb")));
+  EXPECT_LE(ev["meshes"][0]["kgError"].get<double>(), 0.1428 + 1e-6);
+  ExpectValid(P("c.glb"));
+}
+
+TEST_F(GltfTools, PackEveryModelOfTheSharedData) {
+  std::string root = kData + "/gltf";
+  if (!Exists(root)) GTEST_SKIP() << "shared data absent: " << root << " not found";
+  int packed = 0;
+  for (auto& e : fs::directory_iterator(root)) {
+    for (auto& f : fs::recursive_directory_iterator(e.path())) {
+      if (f.path().extension() != ".gltf" && f.path().extension() != ".glb") continue;
+      std::string name = e.path().filename().string();
+      std::string out = P(name + ".glb"), unp = P(name + ".unpacked.glb");
+      ToolRun r = Tool("pack --quiet " + Quote(f.path().string()) + " -o " + Quote(out));
+      ASSERT_EQ(r.exit_code, 0) << f.path() << "\n" << r.err;
+      ExpectValid(out);
+      r = Tool("info " + Quote(out));  // checks every rule of spec section 6
+      EXPECT_EQ(r.exit_code, 0) << out << "\n" << r.err;
+      r = Tool("unpack " + Quote(out) + " -o " + Quote(unp));
+      ASSERT_EQ(r.exit_code, 0) << out << "\n" << r.err;
+      ExpectValid(unp);
+      json in = GltfJson(f.path().string()), o = GltfJson(unp);
+      ASSERT_EQ(o["meshes"].size(), in["meshes"].size()) << name;
+      for (size_t m = 0; m < in["meshes"].size(); ++m)
+        EXPECT_EQ(o["meshes"][m]["primitives"].size(), in["meshes"][m]["primitives"].size()) << name;
+      EXPECT_EQ(o.value("animations", json::array()).size(), in.value("animations", json::array()).size()) << name;
+      EXPECT_EQ(o.value("materials", json::array()).size(), in.value("materials", json::array()).size()) << name;
+      EXPECT_EQ(o.value("images", json::array()).size(), in.value("images", json::array()).size()) << name;
+      ++packed;
+    }
+  }
+  EXPECT_GE(packed, 1);
+}
+
+TEST_F(GltfTools, AnimatedMorphSphereKeeps1876VerticesAndWelds482) {
+  std::string in = ModelPath("AnimatedMorphSphere");
+  SKIP_IF_MISSING(in, "AnimatedMorphSphere");
+  json pack = ToolJson("pack --quiet " + Quote(in) + " -o " + Quote(P("s.glb")));
+  EXPECT_EQ(pack["meshes"][0]["gltfVertices"], 1876);
+  EXPECT_EQ(pack["meshes"][0]["weldedVertices"], 482);
+  ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("u.glb"))).exit_code, 0);
+  json o = GltfJson(P("u.glb"));
+  const json& p = o["meshes"][0]["primitives"][0];
+  for (const char* attr : {"POSITION", "NORMAL", "TANGENT"}) {
+    ASSERT_TRUE(p["attributes"].contains(attr)) << attr;
+    EXPECT_EQ(o["accessors"][p["attributes"][attr].get<int>()]["count"], 1876) << attr;
+  }
+  json ev = ToolJson("eval " + Quote(in) + " " + Quote(P("u.glb")));
+  EXPECT_EQ(ev["meshes"][0]["vertices"], 1876);
+  EXPECT_LT(ev["meshes"][0]["kgError"].get<double>(), 0.2);
+}
+
+TEST_F(GltfTools, MorphStressTestKeepsTwoPrimitivesAndThreeClips) {
+  std::string in = ModelPath("MorphStressTest");
+  SKIP_IF_MISSING(in, "MorphStressTest");
+  json pack = ToolJson("pack --quiet " + Quote(in) + " -o " + Quote(P("m.glb")));
+  EXPECT_EQ(pack["meshes"][0]["primitives"], 2);
+  EXPECT_EQ(pack["meshes"][0]["clips"], 3);
+  json info = ToolJson("info " + Quote(P("m.glb")));
+  EXPECT_EQ(info["meshes"][0]["clips"].size(), 3u);
+  ASSERT_EQ(Tool("unpack " + Quote(P("m.glb")) + " -o " + Quote(P("u.gltf"))).exit_code, 0);
+  EXPECT_TRUE(Exists(P("u.bin")));
+  json o = GltfJson(P("u.gltf"));
+  EXPECT_EQ(o["meshes"][0]["primitives"].size(), 2u);
+  EXPECT_EQ(o["animations"].size(), 3u);
+  EXPECT_EQ(o["materials"].size(), GltfJson(in)["materials"].size());
+  json ev = ToolJson("eval " + Quote(in) + " " + Quote(P("u.gltf")));
+  EXPECT_LT(ev["meshes"][0]["kgError"].get<double>(), 0.2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hostile input: non-zero exit, a message naming the problem, no output file.
+
+class GltfToolsHostile : public GltfTools {
+ protected:
+  // A small valid .gltf + .bin to corrupt: the generated sample (a vertex cache).
+  void MakeSample() {
+    ASSERT_EQ(Tool("sample --frames 6 --resolution 6 -o " + Quote(P("in.gltf"))).exit_code, 0);
+    doc_ = json::parse(ReadText(P("in.gltf")));
+    bin_ = ReadText(P("in.bin"));
+  }
+  void Save(json doc, const std::string& bin) {
+    if (doc["buffers"][0]["uri"] == "in.bin") doc["buffers"][0]["uri"] = "bad.bin";
+    WriteText(P("bad.gltf"), doc.dump());
+    WriteText(P("bad.bin"), bin);
+  }
+  // Every command that reads the file fails cleanly and writes nothing.
+  void ExpectRejected(const std::string& input, const std::string& needle) {
+    ToolRun r = Tool("pack --quiet " + Quote(input) + " -o " + Quote(P("out.glb")));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "message: " << r.err;
+    EXPECT_FALSE(Exists(P("out.glb")));
+    for (const auto& e : fs::directory_iterator(dir_))
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    r = Tool("eval " + Quote(input) + " " + Quote(input));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    // info reads no geometry of a file without the extension: it must only not crash.
+    r = Tool("info " + Quote(input));
+    EXPECT_LT(r.exit_code, 128) << "crashed: " << r.err;
+  }
+  json doc_;
+  std::string bin_;
+};
+
+TEST_F(GltfToolsHostile, TruncatedGlb) {
+  ASSERT_EQ(Tool("sample --frames 6 --resolution 6 -o " + Quote(P("s.glb"))).exit_code, 0);
+  std::string bytes = ReadText(P("s.glb"));
+  for (size_t cut : {size_t(0), size_t(11), size_t(40), bytes.size() / 2, bytes.size() - 1}) {
+    WriteText(P("t.glb"), bytes.substr(0, cut));
+    ToolRun r = Tool("pack --quiet " + Quote(P("t.glb")) + " -o " + Quote(P("out.glb")));
+    EXPECT_EQ(r.exit_code, 1) << "cut " << cut << ": " << r.err;
+    EXPECT_NE(r.err.find("t.glb"), std::string::npos) << r.err;
+    EXPECT_FALSE(Exists(P("out.glb")));
+  }
+}
+
+TEST_F(GltfToolsHostile, WrongAccessorCount) {
+  MakeSample();
+  json d = doc_;
+  int target = d["meshes"][0]["primitives"][0]["targets"][2]["POSITION"];
+  d["accessors"][target]["count"] = d["accessors"][target]["count"].get<int>() - 1;
+  Save(d, bin_);
+  ExpectRejected(P("bad.gltf"), "targets[2].POSITION");
+}
+
+TEST_F(GltfToolsHostile, AccessorCountBeyondItsBufferView) {
+  MakeSample();
+  json d = doc_;
+  int pos = d["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  d["accessors"][pos]["count"] = d["accessors"][pos]["count"].get<int>() * 4;
+  Save(d, bin_);
+  ToolRun r = Tool("pack --quiet " + Quote(P("bad.gltf")) + " -o " + Quote(P("out.glb")));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_FALSE(Exists(P("out.glb")));
+}
+
+TEST_F(GltfToolsHostile, NaNPosition) {
+  MakeSample();
+  int pos = doc_["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  int view = doc_["accessors"][pos]["bufferView"];
+  size_t off = doc_["bufferViews"][view].value("byteOffset", 0) + doc_["accessors"][pos].value("byteOffset", 0) + 12 * 3;
+  std::string bin = bin_;
+  float nan = std::nanf("");
+  std::memcpy(&bin[off], &nan, 4);
+  Save(doc_, bin);
+  ExpectRejected(P("bad.gltf"), "not finite");
+}
+
+TEST_F(GltfToolsHostile, MissingBufferFile) {
+  MakeSample();
+  json d = doc_;
+  d["buffers"][0]["uri"] = "does-not-exist.bin";
+  Save(d, bin_);
+  ExpectRejected(P("bad.gltf"), "does-not-exist.bin");
+}
+
+TEST_F(GltfToolsHostile, IndexOutOfRange) {
+  MakeSample();
+  int idx = doc_["meshes"][0]["primitives"][0]["indices"];
+  int view = doc_["accessors"][idx]["bufferView"];
+  int ct = doc_["accessors"][idx]["componentType"];
+  size_t off = doc_["bufferViews"][view].value("byteOffset", 0) + doc_["accessors"][idx].value("byteOffset", 0) + (ct == 5123 ? 2 : 4) * 7;
+  std::string bin = bin_;
+  if (ct == 5123) {
+    uint16_t v = 65000;
+    std::memcpy(&bin[off], &v, 2);
+  } else {
+    uint32_t v = 4000000000u;
+    std::memcpy(&bin[off], &v, 4);
+  }
+  Save(doc_, bin);
+  ExpectRejected(P("bad.gltf"), "out of range");
+}
+
+TEST_F(GltfToolsHostile, InfoChecksTheFallbackAgainstTheStream) {
+  ASSERT_EQ(Tool("sample --frames 8 --resolution 6 -o " + Quote(P("s.glb"))).exit_code, 0);
+  ASSERT_EQ(Tool("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.gltf"))).exit_code, 0);
+  ASSERT_EQ(Tool("info " + Quote(P("p.gltf"))).exit_code, 0);
+  json d = json::parse(ReadText(P("p.gltf")));
+  std::string bin = ReadText(P("p.bin"));
+  int acc = d["meshes"][0]["primitives"][0]["targets"][0]["POSITION"];
+  size_t off = d["bufferViews"][d["accessors"][acc]["bufferView"].get<int>()].value("byteOffset", 0);
+  float v;
+  std::memcpy(&v, &bin[off], 4);
+  v += 1.0f;
+  std::memcpy(&bin[off], &v, 4);
+  WriteText(P("p.bin"), bin);
+  ToolRun r = Tool("info " + Quote(P("p.gltf")));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("FALLBACK_MISMATCH"), std::string::npos) << r.err;
+  d["extensionsUsed"] = json::array();
+  WriteText(P("p.gltf"), d.dump());
+  r = Tool("info " + Quote(P("p.gltf")));
+  EXPECT_NE(r.err.find("EXT_NOT_DECLARED"), std::string::npos) << r.err;
+}
+
+TEST_F(GltfToolsHostile, RefusesToOverwriteTheInput) {
+  ASSERT_EQ(Tool("sample --frames 4 --resolution 6 -o " + Quote(P("s.glb"))).exit_code, 0);
+  std::string before = ReadText(P("s.glb"));
+  ToolRun r = Tool("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("s.glb")));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(ReadText(P("s.glb")), before);
+}
+
+TEST_F(GltfToolsHostile, CorruptStreamIsRejectedByUnpack) {
+  ASSERT_EQ(Tool("sample --frames 10 --resolution 8 -o " + Quote(P("s.glb"))).exit_code, 0);
+  ASSERT_EQ(Tool("pack --quiet --required " + Quote(P("s.glb")) + " -o " + Quote(P("p.gltf"))).exit_code, 0);
+  json d = json::parse(ReadText(P("p.gltf")));
+  std::string bin = ReadText(P("p.bin"));
+  int coarse = d["meshes"][0]["extensions"]["EXT_morph_pca_compression"]["sections"]["coarse"];
+  size_t off = d["bufferViews"][coarse].value("byteOffset", 0);
+  size_t len = d["bufferViews"][coarse]["byteLength"];
+  for (size_t i = 0; i < len; i += 7) bin[off + i] = char(bin[off + i] ^ 0x5a);
+  d["buffers"][0]["uri"] = "bad.bin";
+  WriteText(P("bad.gltf"), d.dump());
+  WriteText(P("bad.bin"), bin);
+  ToolRun r = Tool("unpack " + Quote(P("bad.gltf")) + " -o " + Quote(P("u.glb")));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("STREAM_INVALID"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(P("u.glb")));
+  // A wrong vertexCount is caught before the stream is decoded.
+  d["meshes"][0]["extensions"]["EXT_morph_pca_compression"]["vertexCount"] = 3;
+  d["buffers"][0]["uri"] = "p.bin";
+  WriteText(P("bad2.gltf"), d.dump());
+  r = Tool("info " + Quote(P("bad2.gltf")));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("HEADER_MISMATCH"), std::string::npos) << r.err;
+}
