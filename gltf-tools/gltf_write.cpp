@@ -79,6 +79,9 @@ Status PackDocument(Document* doc, const PackOptions& options, PackReport* repor
         for (int a = 0; a < 3; ++a) dst[v * 3 + a] = frame[size_t(weld.representative[v]) * 3 + a];
     }
     morphpack::EncoderOptions eo = options.encoder;
+    // Each basis vector adds three target accessors (about 105 bytes of JSON each, with
+    // min/max) and three target entries to every primitive: let the search see that cost.
+    eo.container_bytes_per_basis = 330.0 * double(m.meshes[size_t(am.mesh)].primitives.size());
     ProgressState ps;
     ps.label = "pack " + MeshName(m, am.mesh);
     ps.tty = isatty(2);

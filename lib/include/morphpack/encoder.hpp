@@ -37,6 +37,11 @@ struct EncoderOptions {
   double basis_step_scale = 1.0;  // basis step = scale * step / sqrt(energy of the vector)
   double rounding_offset = 0.4;   // residual r -> sign(r) floor(|r| + offset); 0.5 = rounding
 
+  // Bytes a container spends per basis vector outside the stream (glTF: three target
+  // accessors per primitive in the JSON). Added to the size the search minimises, so that
+  // it weighs a larger basis at its real cost.
+  double container_bytes_per_basis = 0.0;
+
   // Progress callback, called with a fraction in [0, 1] and a phase name; may be empty.
   void (*progress)(double fraction, const char* phase, void* user) = nullptr;
   void* progress_user = nullptr;

@@ -42,6 +42,7 @@ struct Analysis {
   std::vector<CoarseOrder> coarse_orders;
   std::vector<std::vector<uint8_t>> grouping_sections;  // per n, framed
   std::vector<Adjacency> adjacency;  // per step s: the mesh after s steps
+  double container_bytes_per_basis = 0;
 };
 
 // One point of the search: a basis size and step with its quantized data and error.
@@ -341,7 +342,8 @@ double QuantizationError(const Trial& t, const std::vector<int32_t>& q) {
 // the direction that shrinks the stream and stops at the first count that does not.
 Coded CodeTrial(const Analysis& an, const Trial& t, uint32_t n_lo, uint32_t n_hi, double offset, bool want_max,
                 uint32_t start) {
-  size_t basis = FrameSection(kSectionBasis, 0, EncodeBasisPayload(t.basis)).size();
+  size_t basis = FrameSection(kSectionBasis, 0, EncodeBasisPayload(t.basis)).size() +
+                 size_t(an.container_bytes_per_basis * double(t.K));
   std::vector<size_t> sizes(n_hi + 1, 0);
   std::vector<std::vector<int32_t>> qs(n_hi + 1);
   auto size_of = [&](uint32_t n) {
@@ -426,6 +428,7 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
   Analysis an;
   an.V = mesh.vertex_count;
   an.F = mesh.frame_count;
+  an.container_bytes_per_basis = std::max(0.0, options.container_bytes_per_basis);
   const uint32_t V = an.V, F = an.F, D = 3 * F;
   Progress(options, 0.0, "pca");
   an.X.resize(V, D);
