@@ -40,7 +40,7 @@ void TraceProgress(double, const char* phase, void* user) {
   Trace* t = static_cast<Trace*>(user);
   if (t->phase != phase) {
     double now = Now();
-    if (!t->phase.empty()) std::fprintf(stderr, "  phase %-24s %7.3f s\n", t->phase.c_str(), now - t->last);
+    if (!t->phase.empty()) std::fprintf(stderr, "  phase %-24s %7.3f s  (peak %.1f MiB at its end)\n", t->phase.c_str(), now - t->last, PeakRssMiB());
     t->phase = phase;
     t->last = now;
   }
@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     double t_read = Now() - t0;
+    const double rss_after_read = PeakRssMiB();
     std::string name = dir;
     while (!name.empty() && name.back() == '/') name.pop_back();
     name = name.substr(name.find_last_of('/') + 1);
@@ -146,6 +147,7 @@ int main(int argc, char** argv) {
       }
       EncodeResult res;
       st = Encode(mesh, o, &res);
+      const double rss_after_encode = PeakRssMiB();
       if (!st.ok()) {
         std::fprintf(stderr, "codec_bench: %s: %s\n", name.c_str(), st.message.c_str());
         return 1;
@@ -201,6 +203,9 @@ int main(int argc, char** argv) {
       for (uint32_t c : s.level_vertex_counts) counts += " " + std::to_string(c);
       std::fprintf(stderr, "  %s: coarse %u vertices; removed per level 1..n:%s\n", name.c_str(), s.coarse_vertex_count,
                    counts.c_str());
+      std::fprintf(stderr, "  %s: peak MiB after reading %.1f, after encoding %.1f (input float32 %.1f MiB)\n",
+                   name.c_str(), rss_after_read, rss_after_encode,
+                   double(mesh.positions.size()) * 4.0 / 1048576.0);
       std::fflush(stdout);
     }
     (void)t_read;

@@ -188,3 +188,33 @@ TEST(SharedData, ChickenCrossingBeatsThePaperAtItsKG) {
   EXPECT_LE(kg, 0.1428);
   EXPECT_LE(bpfv, 1.2455);
 }
+
+// A vertex shared by thousands of triangles (a cone's apex) is legal input and must not make
+// decimation replay or traversal quadratic (spec A.6.1, A.7.1): this runs in well under a
+// second; before the hub rules it took minutes at this size.
+TEST(Codec, AHubVertexOfDegreeTwentyThousandRoundTrips) {
+  const uint32_t ring = 20000;
+  DynamicMesh mesh;
+  mesh.vertex_count = ring + 2;
+  mesh.frame_count = 3;
+  for (uint32_t i = 0; i < ring; ++i) {
+    uint32_t a = 1 + i, b = 1 + (i + 1) % ring;
+    mesh.triangles.insert(mesh.triangles.end(), {0, a, b});            // top cone
+    mesh.triangles.insert(mesh.triangles.end(), {ring + 1, b, a});     // bottom cone
+  }
+  for (uint32_t f = 0; f < 3; ++f) {
+    for (uint32_t v = 0; v < mesh.vertex_count; ++v) {
+      double t = v == 0 ? 0 : (v == ring + 1 ? 0 : 2 * M_PI * (v - 1) / ring);
+      float z = v == 0 ? 1.0f : (v == ring + 1 ? -1.0f : 0.0f);
+      float r = (v == 0 || v == ring + 1) ? 0.0f : 1.0f + 0.1f * f;
+      mesh.positions.insert(mesh.positions.end(), {r * float(std::cos(t)), r * float(std::sin(t)), z * (1 + 0.2f * f)});
+    }
+  }
+  EncoderOptions o;
+  o.rate_control = EncoderOptions::RateControl::kFixed;
+  o.basis_count = 2;
+  o.step = 0.001;
+  EncodeResult r = MustEncode(mesh, o);
+  DynamicMesh d = MustDecode(r, mesh);
+  EXPECT_LT(KGError(mesh, d), 5.0);
+}

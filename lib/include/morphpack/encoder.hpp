@@ -33,7 +33,7 @@ struct EncoderOptions {
   double min_angle = 0.05;        // radians: smallest corner angle of a new triangle
   uint32_t max_basis = 0;         // 0 = automatic upper bound of the search
 
-  // Quantizer tuning (spec rationale R.2, R.3 give the measurements behind the defaults).
+  // Quantizer tuning (docs/codec-results.md gives the measurements behind the defaults).
   double basis_step_scale = 1.0;  // basis step = scale * step / sqrt(energy of the vector)
   double rounding_offset = 0.4;   // residual r -> sign(r) floor(|r| + offset); 0.5 = rounding
 

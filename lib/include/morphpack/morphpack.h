@@ -1,7 +1,7 @@
 /*
  * morphpack decoder: the C API for loaders.
  *
- * Decodes the EXT_morph_pca_compression bitstream (spec/README.md, Appendix A) into caller
+ * Decodes the EXT_morph_pca_compression bitstream (spec/bitstream.md, Appendix A) into caller
  * memory. Safe on untrusted bytes: every entry point returns a result code and never reads
  * outside the buffers it is given; declared sizes are checked against the bytes present
  * before anything is allocated (spec A.9, resource limits).
@@ -13,7 +13,9 @@
  * query below is valid; each LEVEL section refines the result. Vertices not yet refined take
  * their neighbourhood-average prediction from decoded neighbours.
  *
- * No function throws; no function keeps a pointer to caller memory after it returns.
+ * No function throws; no function keeps a pointer to caller memory after it returns. A decoder
+ * is not thread-safe: queries on one decoder must not run concurrently (they share a cache).
+ * Different decoders are independent.
  */
 #ifndef MORPHPACK_H
 #define MORPHPACK_H

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include "common/bitstream.h"
 #include "common/range_coder.h"
@@ -115,7 +116,7 @@ int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, 
         int32_t r;
         if (!DecodeInteger(&dec, &ctx[size_t(VectorClass(i)) * 4 + size_t(PreviousClass(previous))], &r)) {
           *message = "BASIS: range-coded data ends early or is corrupt (vector " + std::to_string(i) + ")";
-          return dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT;
+          return dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT;
         }
         int64_t q = Predict(axis, f, basis->orders[i]) + r;
         if (q > kMaxBasisQuantized || q < -kMaxBasisQuantized) {
@@ -128,8 +129,8 @@ int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, 
     }
   }
   if (!dec.AtExactEnd()) {
-    *message = dec.Failed() ? "BASIS: range-coded data ends early" : "BASIS: bytes left after the last value";
-    return dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_TRAILING;
+    *message = dec.Failed() ? "BASIS: range-coded data ends early or is corrupt" : "BASIS: bytes left after the last value";
+    return dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING);
   }
   return MPK_OK;
 }
@@ -138,12 +139,20 @@ void DequantizeBasis(const QuantizedBasis& basis, std::vector<float>* mean, std:
   const size_t n = size_t(basis.frame_count) * 3;
   mean->resize(n);
   vectors->resize(n * basis.basis_count);
-  for (size_t j = 0; j < n; ++j) (*mean)[j] = float(double(basis.values[j]) * double(basis.steps[0]));
+  // A product beyond the float range becomes infinity (not undefined behaviour) and the
+  // decoder rejects it.
+  auto to_float = [](double x) {
+    constexpr double kMax = double(std::numeric_limits<float>::max());
+    if (x > kMax) return std::numeric_limits<float>::infinity();
+    if (x < -kMax) return -std::numeric_limits<float>::infinity();
+    return float(x);
+  };
+  for (size_t j = 0; j < n; ++j) (*mean)[j] = to_float(double(basis.values[j]) * double(basis.steps[0]));
   for (size_t k = 0; k < basis.basis_count; ++k) {
     const double s = basis.steps[k + 1];
     const int32_t* q = basis.values.data() + (k + 1) * n;
     float* out = vectors->data() + k * n;
-    for (size_t j = 0; j < n; ++j) out[j] = float(double(q[j]) * s);
+    for (size_t j = 0; j < n; ++j) out[j] = to_float(double(q[j]) * s);
   }
 }
 

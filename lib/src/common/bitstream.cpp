@@ -99,6 +99,10 @@ int ReadHeaderSection(const uint8_t* data, size_t size, StreamHeader* h, std::st
     *message = "expected a HEADER section, found type " + std::to_string(s.type);
     return MPK_ERROR_ORDER;
   }
+  if (s.index != 0) {
+    *message = "HEADER: section index is not zero";
+    return MPK_ERROR_CORRUPT;
+  }
   ByteReader in(s.payload, s.payload_size);
   uint8_t magic[4];
   for (auto& b : magic) {
@@ -136,7 +140,11 @@ int ReadHeaderSection(const uint8_t* data, size_t size, StreamHeader* h, std::st
                std::to_string(kMaxVertices);
     return h->vertex_count == 0 ? MPK_ERROR_CORRUPT : MPK_ERROR_LIMIT;
   }
-  if (h->triangle_count > kMaxTriangles || h->frame_count == 0 || h->frame_count > kMaxFrames) {
+  if (h->frame_count == 0) {
+    *message = "HEADER: frameCount is zero";
+    return MPK_ERROR_CORRUPT;
+  }
+  if (h->triangle_count > kMaxTriangles || h->frame_count > kMaxFrames) {
     *message = "HEADER: triangleCount or frameCount outside the limits of spec A.9";
     return MPK_ERROR_LIMIT;
   }

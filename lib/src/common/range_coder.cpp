@@ -59,9 +59,9 @@ void RangeEncoder::Finish() {
 }
 
 RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size_(size) {
-  if (Next() != 0) failed_ = true;
+  if (Next() != 0) corrupt_ = true;
   for (int i = 0; i < 4; ++i) code_ = (code_ << 8) | Next();
-  if (code_ == 0xFFFFFFFFu) failed_ = true;
+  if (code_ == 0xFFFFFFFFu) corrupt_ = true;
 }
 
 int RangeDecoder::Decode(BitModel* model) {
@@ -81,7 +81,7 @@ int RangeDecoder::Decode(BitModel* model) {
     code_ = (code_ << 8) | Next();
   }
   // A valid stream keeps code < range; anything else is corrupt (and would decode garbage).
-  if (code_ >= range_) failed_ = true;
+  if (code_ >= range_) corrupt_ = true;
   return bit;
 }
 
@@ -96,7 +96,7 @@ uint32_t RangeDecoder::DecodeDirect(int bit_count) {
       range_ <<= 8;
       code_ = (code_ << 8) | Next();
     }
-    if (code_ >= range_) failed_ = true;
+    if (code_ >= range_) corrupt_ = true;
   }
   return value;
 }
@@ -124,7 +124,7 @@ void EncodeInteger(RangeEncoder* enc, IntegerContext* ctx, int32_t value) {
 bool DecodeInteger(RangeDecoder* dec, IntegerContext* ctx, int32_t* value) {
   if (dec->Decode(&ctx->zero) == 0) {
     *value = 0;
-    return true;
+    return !dec->Failed();
   }
   int negative = dec->Decode(&ctx->sign);
   uint32_t magnitude = 0;

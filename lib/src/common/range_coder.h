@@ -56,14 +56,17 @@ class RangeEncoder {
 
 class RangeDecoder {
  public:
-  // Reads the 5 initial bytes; the first must be 0 (spec A.4.3), else Failed() is set.
+  // Reads the 5 initial bytes; the first must be 0 (spec A.4.1), else Corrupt() is set.
   RangeDecoder(const uint8_t* data, size_t size);
   int Decode(BitModel* model);
   uint32_t DecodeDirect(int bit_count);
-  // True once the decoder needed a byte past the end, or saw an impossible state.
-  bool Failed() const { return failed_; }
+  // True once the decoder needed a byte past the end (Truncated()) or saw a state no
+  // encoder produces (Corrupt()).
+  bool Failed() const { return failed_ || corrupt_; }
+  bool Truncated() const { return failed_; }
+  bool Corrupt() const { return corrupt_; }
   // True when every byte was consumed and none was missing: the section ended exactly.
-  bool AtExactEnd() const { return !failed_ && pos_ == size_; }
+  bool AtExactEnd() const { return !Failed() && pos_ == size_; }
   size_t Position() const { return pos_; }
 
  private:
@@ -78,6 +81,7 @@ class RangeDecoder {
   uint32_t range_ = 0xFFFFFFFFu;
   uint32_t code_ = 0;
   bool failed_ = false;
+  bool corrupt_ = false;
 };
 
 // Integer binarization over adaptive contexts (spec A.4.5): zero flag, sign, unary

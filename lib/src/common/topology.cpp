@@ -9,47 +9,70 @@
 namespace morphpack {
 
 DecimationMesh::DecimationMesh(uint32_t vertex_count, const uint32_t* indices, size_t triangle_count)
-    : incident_(vertex_count), alive_vertex_(vertex_count, 1) {
-  triangles_.resize(triangle_count);
-  birth_.assign(triangle_count, 0);
-  death_.assign(triangle_count, kAlive);
+    : incident_(vertex_count), alive_vertex_(vertex_count, 1), degree_(vertex_count, 0) {
+  triangles_.reserve(triangle_count);
   for (size_t t = 0; t < triangle_count; ++t) {
-    Triangle tri = {indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]};
-    triangles_[t] = tri;
-    // A degenerate triangle is listed once per distinct vertex so that vertex can never be
+    // A degenerate triangle is listed once per distinct vertex, so that vertex can never be
     // removed (its fan is not a simple fan), whatever its repetition.
-    incident_[tri[0]].push_back(uint32_t(t));
-    if (tri[1] != tri[0]) incident_[tri[1]].push_back(uint32_t(t));
-    if (tri[2] != tri[0] && tri[2] != tri[1]) incident_[tri[2]].push_back(uint32_t(t));
+    AddTriangle({indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]}, 0);
+  }
+  // Degrees (distinct neighbours), kept up to date by ApplyRemoval: O(1) queries even at
+  // hubs, where recounting would make one step quadratic.
+  std::vector<uint32_t> all;
+  for (uint32_t v = 0; v < vertex_count; ++v) {
+    all.clear();
+    for (uint32_t t : incident_[v]) {
+      for (uint32_t u : triangles_[t]) {
+        if (u != v) all.push_back(u);
+      }
+    }
+    std::sort(all.begin(), all.end());
+    degree_[v] = uint32_t(std::unique(all.begin(), all.end()) - all.begin());
   }
 }
 
-uint32_t DecimationMesh::Degree(uint32_t v) const {
-  // Small fans: a linear scan beats any set.
-  uint32_t buf[2 * kMaxRemovableDegree + 8];
-  uint32_t count = 0;
-  std::vector<uint32_t> big;
-  for (uint32_t t : incident_[v]) {
-    for (uint32_t u : triangles_[t]) {
-      if (u == v) continue;
-      bool seen = false;
-      for (uint32_t i = 0; i < count && !seen; ++i) seen = buf[i] == u;
-      for (size_t i = 0; i < big.size() && !seen; ++i) seen = big[i] == u;
-      if (seen) continue;
-      if (count < sizeof(buf) / sizeof(buf[0])) {
-        buf[count++] = u;
-      } else {
-        big.push_back(u);
-      }
-    }
+void DecimationMesh::AddTriangle(const Triangle& tri, uint32_t step) {
+  const uint32_t id = uint32_t(triangles_.size());
+  triangles_.push_back(tri);
+  birth_.push_back(step);
+  death_.push_back(kAlive);
+  std::array<uint32_t, 3> slot = {kAlive, kAlive, kAlive};
+  for (int c = 0; c < 3; ++c) {
+    bool repeated = false;
+    for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
+    if (repeated) continue;
+    slot[size_t(c)] = uint32_t(incident_[tri[size_t(c)]].size());
+    incident_[tri[size_t(c)]].push_back(id);
   }
-  return count + uint32_t(big.size());
+  slot_.push_back(slot);
+  for (int e = 0; e < 3; ++e) {
+    uint32_t a = tri[size_t(e)], b = tri[size_t((e + 1) % 3)];
+    if (a != b) edges_[EdgeKey(a, b)]++;
+  }
 }
+
+// O(1) removal from a vertex's list: the last entry takes the freed slot. List order carries
+// no meaning (every order-dependent use sorts or takes a minimum).
+void DecimationMesh::Unlink(uint32_t u, uint32_t t) {
+  auto& list = incident_[u];
+  const Triangle& tri = triangles_[t];
+  int c = tri[0] == u ? 0 : (tri[1] == u ? 1 : 2);
+  const uint32_t pos = slot_[t][size_t(c)];
+  const uint32_t last = list.back();
+  list[pos] = last;
+  const Triangle& lt = triangles_[last];
+  int lc = lt[0] == u ? 0 : (lt[1] == u ? 1 : 2);
+  slot_[last][size_t(lc)] = pos;
+  list.pop_back();
+}
+
+uint32_t DecimationMesh::Degree(uint32_t v) const { return degree_[v]; }
 
 bool DecimationMesh::HasEdge(uint32_t a, uint32_t b) const {
   const auto& ia = incident_[a];
   const auto& ib = incident_[b];
   const auto& shorter = ia.size() <= ib.size() ? ia : ib;
+  if (shorter.size() > 2 * kMaxRemovableDegree) return edges_.count(EdgeKey(a, b)) != 0;  // two hubs
   uint32_t other = ia.size() <= ib.size() ? b : a;
   for (uint32_t t : shorter) {
     const Triangle& tri = triangles_[t];
@@ -151,23 +174,31 @@ bool DecimationMesh::PlanRemoval(uint32_t v, RemovalPlan* plan) const {
 }
 
 void DecimationMesh::ApplyRemoval(uint32_t v, const RemovalPlan& plan, uint32_t step) {
-  for (uint32_t t : incident_[v]) {
+  // Copy: Unlink reorders the lists being walked.
+  const std::vector<uint32_t> fan = incident_[v];
+  for (uint32_t t : fan) {
     death_[t] = step;
-    for (uint32_t u : triangles_[t]) {
-      if (u == v) continue;
-      auto& list = incident_[u];
-      list.erase(std::remove(list.begin(), list.end(), t), list.end());
+    const Triangle& tri = triangles_[t];
+    for (uint32_t u : tri) {
+      if (u != v) Unlink(u, t);
+    }
+    for (int e = 0; e < 3; ++e) {
+      uint32_t a = tri[size_t(e)], b = tri[size_t((e + 1) % 3)];
+      if (a == b) continue;
+      auto it = edges_.find(EdgeKey(a, b));
+      if (--it->second == 0) edges_.erase(it);
     }
   }
   incident_[v].clear();
   alive_vertex_[v] = 0;
-  for (const Triangle& tri : plan.fill) {
-    uint32_t id = uint32_t(triangles_.size());
-    triangles_.push_back(tri);
-    birth_.push_back(step);
-    death_.push_back(kAlive);
-    for (uint32_t u : tri) incident_[u].push_back(id);
+  degree_[v] = 0;
+  // Every link vertex loses v; every ear but the last adds the diagonal left-right (A.6.2).
+  for (uint32_t u : plan.cycle) degree_[u]--;
+  for (size_t i = 0; i + 1 < plan.fill.size(); ++i) {
+    degree_[plan.fill[i][0]]++;
+    degree_[plan.fill[i][2]]++;
   }
+  for (const Triangle& tri : plan.fill) AddTriangle(tri, step);
 }
 
 std::vector<Triangle> DecimationMesh::TrianglesAtStep(uint32_t step) const {
@@ -205,11 +236,15 @@ Gate Evaluate(const DecimationMesh& mesh, const std::vector<uint8_t>& decoded, u
     }
     g.triangles++;
     uint32_t best = kNoVertex, best_c = kNoVertex;
-    for (uint32_t o : mesh.Incident(a)) {
+    // Scan the smaller fan of the edge's two ends: a hub at one end costs nothing extra.
+    const auto& fa = mesh.Incident(a);
+    const auto& fb = mesh.Incident(b);
+    const uint32_t other = fa.size() <= fb.size() ? b : a;
+    for (uint32_t o : fa.size() <= fb.size() ? fa : fb) {
       if (o == t || (best != kNoVertex && o >= best)) continue;
       const Triangle& ot = mesh.triangle(o);
-      bool has_b = ot[0] == b || ot[1] == b || ot[2] == b;
-      if (!has_b) continue;
+      bool has_other = ot[0] == other || ot[1] == other || ot[2] == other;
+      if (!has_other) continue;
       uint32_t c = kNoVertex;
       for (uint32_t u : ot) {
         if (u != a && u != b) c = u;
@@ -241,6 +276,16 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
 
   auto refresh = [&](uint32_t x) {
     if (decoded[x]) return;
+    if (mesh.Incident(x).size() > kMaxGateFan) {
+      // A hub (spec A.7.1): its gate is not recounted on every neighbour's decoding, which
+      // would cost O(D^2); it waits, at the lowest priority, until nothing else is left.
+      if (!in_set[x]) {
+        gates[x] = Gate{0, 0};
+        in_set[x] = 1;
+        candidates.insert(Key{0, 0, x});
+      }
+      return;
+    }
     if (in_set[x]) candidates.erase(Key{-int64_t(gates[x].parallelograms), -int64_t(gates[x].triangles), x});
     gates[x] = Evaluate(mesh, decoded, x, nullptr, nullptr, nullptr);
     in_set[x] = gates[x].triangles > 0;
@@ -268,10 +313,12 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
       for (int e = 0; e < 3; ++e) {
         uint32_t a = tri[e], b = tri[(e + 1) % 3];
         if (a == u || b == u) continue;
-        for (uint32_t o : mesh.Incident(a)) {
+        const bool a_smaller = mesh.Incident(a).size() <= mesh.Incident(b).size();
+        const uint32_t other = a_smaller ? b : a;
+        for (uint32_t o : a_smaller ? mesh.Incident(a) : mesh.Incident(b)) {
           if (o == t) continue;
           const Triangle& ot = mesh.triangle(o);
-          if (ot[0] == b || ot[1] == b || ot[2] == b) {
+          if (ot[0] == other || ot[1] == other || ot[2] == other) {
             for (uint32_t v : ot) touched.push_back(v);
           }
         }
@@ -317,7 +364,21 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
       refs.clear();
       uint32_t fa = kNoVertex, fb = kNoVertex;
       Gate g = Evaluate(mesh, decoded, x, &refs, &fa, &fb);
-      if (g.parallelograms > 0) {
+      if (g.triangles == 0) {
+        // Only a hub gets here: no triangle with two decoded corners. Its lowest decoded
+        // neighbour predicts it, or, with none, the previous component's first vertex.
+        uint32_t nearest = kNoVertex;
+        for (uint32_t t : mesh.Incident(x)) {
+          for (uint32_t u : mesh.triangle(t)) {
+            if (u != x && decoded[u] && u < nearest) nearest = u;
+          }
+        }
+        if (nearest != kNoVertex) {
+          decode(x, CoarsePredictor::kDelta, {nearest});
+        } else {
+          decode(x, CoarsePredictor::kFirst, {previous_root});  // no decoded neighbour at all
+        }
+      } else if (g.parallelograms > 0) {
         // The step is appended first (with no references), then given its triples.
         decode(x, CoarsePredictor::kParallelogram, {});
         order.steps.back().ref_begin = uint32_t(order.refs.size());

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <unordered_map>
 #include <cstdint>
 #include <vector>
 
@@ -51,10 +52,19 @@ class DecimationMesh {
   static constexpr uint32_t kAlive = 0xFFFFFFFFu;
 
  private:
+  void AddTriangle(const Triangle& tri, uint32_t step);
+  void Unlink(uint32_t u, uint32_t t);
   std::vector<Triangle> triangles_;
   std::vector<uint32_t> birth_, death_;
-  std::vector<std::vector<uint32_t>> incident_;  // alive triangles per vertex
+  std::vector<std::vector<uint32_t>> incident_;  // alive triangles per vertex, any order
+  std::vector<std::array<uint32_t, 3>> slot_;     // per triangle corner: its index in incident_
   std::vector<uint8_t> alive_vertex_;
+  std::vector<uint32_t> degree_;
+  // Triangles per undirected edge: HasEdge between two hubs in O(1).
+  std::unordered_map<uint64_t, uint32_t> edges_;
+  static uint64_t EdgeKey(uint32_t a, uint32_t b) {
+    return a < b ? (uint64_t(a) << 32) | b : (uint64_t(b) << 32) | a;
+  }
 };
 
 // The removed vertices of one decimation step in canonical (ascending index) order, with
@@ -97,12 +107,15 @@ enum class CoarsePredictor : uint8_t {
   kParallelogram = 3  // rounded average of m parallelograms b + c - a, paper equation (1)
 };
 
+// Vertices with more incident triangles wait until last in their component (spec A.7.1).
+constexpr size_t kMaxGateFan = 64;
+
 struct CoarseStep {
   uint32_t vertex;
   CoarsePredictor predictor;
   uint32_t ref_begin;  // into CoarseOrder::refs
   uint32_t ref_count;  // kFirst: 0 or 1 (previous root); kDelta: 1; kAverage: 2;
-                       // kParallelogram: 3m, triples (b, c, a) predicting b + c - a
+                       // kParallelogram: 3m, triples (a, b, c) predicting a + b - c
 };
 constexpr uint32_t kNoVertex = 0xFFFFFFFFu;
 

@@ -1,6 +1,7 @@
 // The decoder behind the C API of morphpack.h: section parsing (spec A.2), basis (A.5),
 // grouping and decimation replay (A.6), coarse traversal (A.7), refinement (A.8).
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <new>
@@ -79,8 +80,18 @@ mpk_result AddBasis(mpk_decoder* d, const SectionView& s) {
   std::string msg;
   int r = DecodeBasisPayload(s.payload, s.payload_size, &b, &msg);
   if (r != MPK_OK) return Fail(d, r, msg);
+  std::vector<float> mean, basis;
+  DequantizeBasis(b, &mean, &basis);
+  // q * step can exceed the float range for a hostile step: such a basis is invalid (A.5.3).
+  for (float v : mean) {
+    if (!std::isfinite(v)) return Fail(d, MPK_ERROR_CORRUPT, "BASIS: a mean value is not finite");
+  }
+  for (float v : basis) {
+    if (!std::isfinite(v)) return Fail(d, MPK_ERROR_CORRUPT, "BASIS: a basis value is not finite");
+  }
   d->qbasis = std::move(b);
-  DequantizeBasis(d->qbasis, &d->mean, &d->basis);
+  d->mean = std::move(mean);
+  d->basis = std::move(basis);
   return MPK_OK;
 }
 
@@ -98,7 +109,10 @@ mpk_result AddGrouping(mpk_decoder* d, const SectionView& s) {
                                   return dec.Failed() ? -1 : bit;
                                 },
                                 &rec);
-    if (!ok) return Fail(d, MPK_ERROR_TRUNCATED, "GROUPING: range-coded data ends early at level " + std::to_string(step));
+    if (!ok) {
+      return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
+                  "GROUPING: range-coded data ends early or is corrupt at level " + std::to_string(step));
+    }
     if (rec.vertices.size() != d->header.level_vertex_counts[step - 1]) {
       return Fail(d, MPK_ERROR_TOPOLOGY,
                   "GROUPING: level " + std::to_string(step) + " removes " + std::to_string(rec.vertices.size()) +
@@ -106,8 +120,8 @@ mpk_result AddGrouping(mpk_decoder* d, const SectionView& s) {
     }
   }
   if (!dec.AtExactEnd()) {
-    return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_TRAILING,
-                dec.Failed() ? "GROUPING: range-coded data ends early" : "GROUPING: bytes left after the last level");
+    return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
+                dec.Failed() ? "GROUPING: range-coded data ends early or is corrupt" : "GROUPING: bytes left after the last level");
   }
   d->coarse_order = TraverseCoarse(*mesh);
   d->mesh = std::move(mesh);
@@ -129,7 +143,7 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
     CoarseRefs(step, ref_ids, res.data(), K, &refs);
     int32_t* r = res.data() + size_t(step.vertex) * K;
     if (!model.Decode(&dec, kResidualCoarse, r, refs.data(), int(refs.size()))) {
-      return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
+      return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
                   "COARSE: residuals end early or are corrupt at vertex " + std::to_string(step.vertex));
     }
     int32_t* out = q.data() + size_t(step.vertex) * K;
@@ -142,8 +156,8 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
     }
   }
   if (!dec.AtExactEnd()) {
-    return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_TRAILING,
-                dec.Failed() ? "COARSE: range-coded data ends early" : "COARSE: bytes left after the last vertex");
+    return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
+                dec.Failed() ? "COARSE: range-coded data ends early or is corrupt" : "COARSE: bytes left after the last vertex");
   }
   PredictUnrefined(d->header.level_count, d->levels, K, &q);
   d->model = std::move(model_ptr);
@@ -185,7 +199,7 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     for (uint32_t j = 0; j < n; ++j) refs[j] = res.data() + size_t(link[j]) * K;
     int32_t* r = res.data() + size_t(v) * K;
     if (!model.Decode(&dec, kind, r, refs.data(), int(n))) {
-      return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
+      return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
                   "LEVEL " + std::to_string(step) + ": residuals end early or are corrupt at vertex " + std::to_string(v));
     }
     int32_t* out = q.data() + size_t(v) * K;
@@ -199,8 +213,8 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     }
   }
   if (!dec.AtExactEnd()) {
-    return Fail(d, dec.Failed() ? MPK_ERROR_TRUNCATED : MPK_ERROR_TRAILING,
-                "LEVEL " + std::to_string(step) + (dec.Failed() ? ": range-coded data ends early" : ": bytes left after the last vertex"));
+    return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
+                "LEVEL " + std::to_string(step) + (dec.Failed() ? ": range-coded data ends early or is corrupt" : ": bytes left after the last vertex"));
   }
   if (step > 1) PredictUnrefined(step - 1, d->levels, K, &q);
   d->model = std::move(model_ptr);
@@ -320,14 +334,16 @@ uint32_t mpk_decoder_sections_done(const mpk_decoder* d) { return d ? d->section
 uint32_t mpk_decoder_levels_refined(const mpk_decoder* d) { return d ? d->refined : 0; }
 
 mpk_result mpk_decoder_get_basis(const mpk_decoder* d, float* mean, float* basis) {
-  if (d == nullptr || d->sections_done < 2) return MPK_ERROR_ORDER;
+  if (d == nullptr) return MPK_ERROR_ARGUMENT;
+  if (d->sections_done < 2) return MPK_ERROR_ORDER;
   if (mean) std::memcpy(mean, d->mean.data(), d->mean.size() * sizeof(float));
   if (basis) std::memcpy(basis, d->basis.data(), d->basis.size() * sizeof(float));
   return MPK_OK;
 }
 
 mpk_result mpk_decoder_get_coefficients(const mpk_decoder* d, float* dst, size_t stride) {
-  if (d == nullptr || !d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (d == nullptr) return MPK_ERROR_ARGUMENT;
+  if (!d->CoarseDone()) return MPK_ERROR_ORDER;
   const uint32_t K = d->K();
   if (dst == nullptr || stride < K) return MPK_ERROR_ARGUMENT;
   const float step = d->header.step;
@@ -339,14 +355,16 @@ mpk_result mpk_decoder_get_coefficients(const mpk_decoder* d, float* dst, size_t
 }
 
 mpk_result mpk_decoder_get_quantized(const mpk_decoder* d, int32_t* dst, size_t count) {
-  if (d == nullptr || !d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (d == nullptr) return MPK_ERROR_ARGUMENT;
+  if (!d->CoarseDone()) return MPK_ERROR_ORDER;
   if (dst == nullptr || count < d->q.size()) return MPK_ERROR_ARGUMENT;
   std::memcpy(dst, d->q.data(), d->q.size() * sizeof(int32_t));
   return MPK_OK;
 }
 
 mpk_result mpk_decoder_get_positions(const mpk_decoder* d, uint32_t frame, float* dst, size_t stride) {
-  if (d == nullptr || !d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (d == nullptr) return MPK_ERROR_ARGUMENT;
+  if (!d->CoarseDone()) return MPK_ERROR_ORDER;
   if (dst == nullptr || stride < 3 || frame >= d->header.frame_count) return MPK_ERROR_ARGUMENT;
   const uint32_t K = d->K(), F = d->header.frame_count;
   // The frame's slice of the basis, scaled by the step, so that positions are
@@ -396,7 +414,8 @@ mpk_result mpk_decoder_get_positions(const mpk_decoder* d, uint32_t frame, float
 }
 
 mpk_result mpk_decoder_get_triangles(const mpk_decoder* d, uint32_t* dst, size_t capacity, size_t* count) {
-  if (d == nullptr || !d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (d == nullptr) return MPK_ERROR_ARGUMENT;
+  if (!d->CoarseDone()) return MPK_ERROR_ORDER;
   if (count == nullptr) return MPK_ERROR_ARGUMENT;
   try {
     std::vector<Triangle> tris = d->mesh->TrianglesAtStep(d->header.level_count - d->refined);

@@ -39,9 +39,27 @@ struct Analysis {
   double bbox_diagonal = 0;
   DecimationResult decimation;
   // Per level count n: the coarse traversal of the mesh after n steps.
-  std::vector<CoarseOrder> coarse_orders;
+  // Per level count n, built when first needed (a replay of n steps): the coarse traversal
+  // of the mesh after n steps, and that mesh's adjacency. Lazily, because the search
+  // usually visits two or three counts, and each costs memory of the order of the mesh.
+  const std::vector<uint32_t>* triangles = nullptr;
+  mutable std::vector<std::unique_ptr<CoarseOrder>> coarse_cache;
+  mutable std::vector<std::unique_ptr<Adjacency>> adjacency_cache;
+  void Build(uint32_t n) const {
+    DecimationMesh m(V, triangles->data(), triangles->size() / 3);
+    ReplayDecimation(&m, decimation, n);
+    if (!coarse_cache[n]) coarse_cache[n] = std::make_unique<CoarseOrder>(TraverseCoarse(m));
+    if (!adjacency_cache[n]) adjacency_cache[n] = std::make_unique<Adjacency>(BuildAdjacency(V, m.TrianglesAtStep(n)));
+  }
+  const CoarseOrder& Coarse(uint32_t n) const {
+    if (!coarse_cache[n]) Build(n);
+    return *coarse_cache[n];
+  }
+  const Adjacency& AdjacencyAfter(uint32_t steps) const {
+    if (!adjacency_cache[steps]) Build(steps);
+    return *adjacency_cache[steps];
+  }
   std::vector<std::vector<uint8_t>> grouping_sections;  // per n, framed
-  std::vector<Adjacency> adjacency;  // per step s: the mesh after s steps
   double container_bytes_per_basis = 0;
 };
 
@@ -50,7 +68,8 @@ struct Trial {
   uint32_t K = 0;
   double step = 0;
   QuantizedBasis basis;
-  std::vector<double> x;     // V x K least-squares coefficients in units of the step
+  std::vector<float> x;      // V x K least-squares coefficients in units of the step
+                             // (float: the encoder's memory stays near the input's size)
   Eigen::MatrixXd gram;      // B^T B of the decoded basis, in position units squared
   double base_error = 0;     // ||X + 1 d^T - C* B^T||^2: what no coefficient precision removes
   bool valid = false;
@@ -115,19 +134,23 @@ bool RunTrial(const Analysis& an, uint32_t K, double step, double basis_scale, T
   Eigen::VectorXf d(D);
   for (uint32_t j = 0; j < D; ++j) d(j) = float(an.pca.mean(j) - double(mean_hat[j]));
   Eigen::MatrixXd G = B.cast<double>().transpose() * B.cast<double>();
+  // The decoded basis is near-orthonormal, so G is near the identity and its inverse is
+  // well conditioned: one small K x K inverse replaces a solve with V right-hand sides.
   Eigen::LDLT<Eigen::MatrixXd> ldlt(G);
   if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::MatrixXf Ginv = ldlt.solve(Eigen::MatrixXd::Identity(K, K)).cast<float>();
   // Coefficients: least squares against the decoded basis, C = (X + 1 d^T) B G^-1.
   Eigen::MatrixXf P = an.X * B;
   Eigen::RowVectorXf dB = d.transpose() * B;
   P.rowwise() += dB;
-  Eigen::MatrixXd C = ldlt.solve(P.cast<double>().transpose());  // K x V
+  P = P * Ginv;  // V x K: C* of every vertex, one row each
+  const Eigen::MatrixXf& C = P;
   t->x.resize(size_t(V) * K);
   for (uint32_t v = 0; v < V; ++v) {
     for (uint32_t k = 0; k < K; ++k) {
-      double x = C(k, v) / step;
+      double x = double(C(v, k)) / step;
       if (!(std::fabs(x) < double(kMaxQuantized) * 0.5)) return false;
-      t->x[size_t(v) * K + k] = x;
+      t->x[size_t(v) * K + k] = float(x);
     }
   }
   t->gram = G;
@@ -142,7 +165,7 @@ bool RunTrial(const Analysis& an, uint32_t K, double step, double basis_scale, T
     uint32_t n = std::min(kBlock, V - r);
     Cb.resize(n, K);
     for (uint32_t i = 0; i < n; ++i) {
-      for (uint32_t k = 0; k < K; ++k) Cb(i, k) = float(C(k, r + i));
+      for (uint32_t k = 0; k < K; ++k) Cb(i, k) = C(r + i, k);
     }
     Eigen::MatrixXf rec = Cb * Bt;  // n x D
     for (uint32_t i = 0; i < n; ++i) {
@@ -219,7 +242,7 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
   q.assign(t.x.size(), 0);
   std::vector<int32_t> res(t.x.size(), 0);
   auto quantize = [&](uint32_t v, const int64_t* prediction, int32_t* rv) {
-    const double* xv = t.x.data() + size_t(v) * K;
+    const float* xv = t.x.data() + size_t(v) * K;
     int32_t* qv = q.data() + size_t(v) * K;
     for (uint32_t k = 0; k < K; ++k) {
       double r = xv[k] - double(prediction[k]);
@@ -241,8 +264,9 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
     std::vector<uint8_t> payload;
     RangeEncoder enc(&payload);
     std::vector<const int32_t*> refs;
-    for (const CoarseStep& s : an.coarse_orders[n].steps) {
-      const uint32_t* ref_ids = an.coarse_orders[n].Refs(s);
+    const CoarseOrder& order = an.Coarse(n);
+    for (const CoarseStep& s : order.steps) {
+      const uint32_t* ref_ids = order.Refs(s);
       PredictCoarse(s, ref_ids, q.data(), K, pred.data());
       int32_t* rv = res.data() + size_t(s.vertex) * K;
       quantize(s.vertex, pred.data(), rv);
@@ -261,7 +285,7 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
     const LevelRecord& rec = an.decimation.levels[step - 1];
     const int kind = step == 1 ? kResidualFinest : kResidualLevel;
     // Each correction strength is tried on copies; the smallest section is kept (spec A.8.3).
-    const Adjacency& coarser = an.adjacency[step];
+    const Adjacency& coarser = an.AdjacencyAfter(step);
     std::vector<uint8_t> best_payload;
     std::vector<int32_t> best_q, best_res;
     std::unique_ptr<CoefficientModel> best_model;
@@ -327,7 +351,7 @@ double QuantizationError(const Trial& t, const std::vector<int32_t>& q) {
   double sum = 0;
   std::vector<double> delta(K);
   for (size_t v = 0; v < V; ++v) {
-    for (uint32_t k = 0; k < K; ++k) delta[k] = t.x[v * K + k] - double(q[v * K + k]);
+    for (uint32_t k = 0; k < K; ++k) delta[k] = double(t.x[v * K + k]) - double(q[v * K + k]);
     for (uint32_t a = 0; a < K; ++a) {
       double row = 0;
       for (uint32_t b = 0; b < K; ++b) row += t.gram(a, b) * delta[b];
@@ -475,15 +499,11 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
     an.decimation = Decimate(V, mesh.triangles, feat_rm.data(), fd, frame0.data(), dopt);
   }
   const uint32_t N = an.decimation.steps;
-  an.coarse_orders.resize(N + 1);
+  an.triangles = &mesh.triangles;
+  an.coarse_cache.resize(N + 1);
+  an.adjacency_cache.resize(N + 1);
   an.grouping_sections.resize(N + 1);
-  for (uint32_t n = 0; n <= N; ++n) {
-    DecimationMesh m(V, mesh.triangles.data(), mesh.triangle_count());
-    ReplayDecimation(&m, an.decimation, n);
-    an.coarse_orders[n] = TraverseCoarse(m);
-    an.adjacency.push_back(BuildAdjacency(V, m.TrianglesAtStep(n)));
-    an.grouping_sections[n] = EncodeGrouping(an.decimation, n);
-  }
+  for (uint32_t n = 0; n <= N; ++n) an.grouping_sections[n] = EncodeGrouping(an.decimation, n);
   // -1: the encoder picks the level count; N: exactly min(N, what decimation produced).
   const uint32_t n_lo = options.max_levels < 0 ? 0 : N;
   const double offset = options.rounding_offset;
@@ -637,7 +657,7 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
   stats.bbox_diagonal = an.bbox_diagonal;
   stats.max_error = an.bbox_diagonal > 0 ? best_coded.max_error / an.bbox_diagonal : 0.0;
   stats.level_vertex_counts = h.level_vertex_counts;
-  stats.coarse_vertex_count = uint32_t(an.coarse_orders[n].size());
+  stats.coarse_vertex_count = uint32_t(an.Coarse(n).size());
   stats.header_bytes = result->sections[0].bytes.size();
   stats.basis_bytes = result->sections[1].bytes.size();
   stats.grouping_bytes = result->sections[2].bytes.size();
