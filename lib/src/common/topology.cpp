@@ -272,14 +272,15 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
   using Key = std::tuple<int64_t, int64_t, uint32_t>;
   std::set<Key> candidates;
   std::vector<uint8_t> in_set(n, 0);
-  std::vector<uint32_t> touched;
+  std::vector<uint32_t> touched, far;
 
-  auto refresh = [&](uint32_t x) {
+  auto refresh = [&](uint32_t x, bool next_to_decoded) {
     if (decoded[x]) return;
     if (mesh.Incident(x).size() > kMaxGateFan) {
       // A hub (spec A.7.1): its gate is not recounted on every neighbour's decoding, which
-      // would cost O(D^2); it waits, at the lowest priority, until nothing else is left.
-      if (!in_set[x]) {
+      // would cost O(D^2); once a neighbour is decoded it waits, at the lowest priority,
+      // until nothing else is left.
+      if (!in_set[x] && next_to_decoded) {
         gates[x] = Gate{0, 0};
         in_set[x] = 1;
         candidates.insert(Key{0, 0, x});
@@ -307,6 +308,7 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
       in_set[u] = 0;
     }
     touched.clear();
+    far.clear();
     for (uint32_t t : mesh.Incident(u)) {
       const Triangle& tri = mesh.triangle(t);
       for (uint32_t v : tri) touched.push_back(v);
@@ -319,14 +321,17 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
           if (o == t) continue;
           const Triangle& ot = mesh.triangle(o);
           if (ot[0] == other || ot[1] == other || ot[2] == other) {
-            for (uint32_t v : ot) touched.push_back(v);
+            for (uint32_t v : ot) far.push_back(v);
           }
         }
       }
     }
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    for (uint32_t v : touched) refresh(v);
+    for (uint32_t v : touched) refresh(v, true);
+    std::sort(far.begin(), far.end());
+    far.erase(std::unique(far.begin(), far.end()), far.end());
+    for (uint32_t v : far) refresh(v, false);
   };
 
   std::vector<uint32_t> refs;
