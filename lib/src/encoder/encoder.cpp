@@ -284,20 +284,19 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
   for (uint32_t step = n; step >= 1; --step) {
     const LevelRecord& rec = an.decimation.levels[step - 1];
     const int kind = step == 1 ? kResidualFinest : kResidualLevel;
-    // Each correction strength is tried on copies; the smallest section is kept (spec A.8.3).
+    // Each correction strength is tried; the smallest section is kept (spec A.8.3). A try
+    // writes only the rows of this level's vertices, so those rows are all that is saved.
     const Adjacency& coarser = an.AdjacencyAfter(step);
     std::vector<uint8_t> best_payload;
-    std::vector<int32_t> best_q, best_res;
+    std::vector<int32_t> best_rows_q, best_rows_res;
     std::unique_ptr<CoefficientModel> best_model;
+    const size_t row_count = rec.vertices.size();
     for (int alpha = 0; alpha <= kMaxLevelAlpha; ++alpha) {
-      std::vector<int32_t> q_try = q, res_try = res;
       auto model_try = std::make_unique<CoefficientModel>(model);
       std::vector<uint8_t> payload(1, uint8_t(alpha));
       std::vector<uint8_t> coded;
       RangeEncoder enc(&coded);
-      std::swap(q, q_try);
-      std::swap(res, res_try);
-      for (size_t i = 0; i < rec.vertices.size(); ++i) {
+      for (size_t i = 0; i < row_count; ++i) {
         const uint32_t v = rec.vertices[i];
         const uint32_t* link = rec.links.data() + rec.link_offsets[i];
         const uint32_t m = rec.link_offsets[i + 1] - rec.link_offsets[i];
@@ -310,17 +309,25 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
       }
       enc.Finish();
       payload.insert(payload.end(), coded.begin(), coded.end());
-      std::swap(q, q_try);
-      std::swap(res, res_try);
       if (best_payload.empty() || payload.size() < best_payload.size()) {
         best_payload = std::move(payload);
-        best_q = std::move(q_try);
-        best_res = std::move(res_try);
         best_model = std::move(model_try);
+        best_rows_q.resize(row_count * K);
+        best_rows_res.resize(row_count * K);
+        for (size_t i = 0; i < row_count; ++i) {
+          const size_t v = rec.vertices[i];
+          std::copy_n(q.data() + v * K, K, best_rows_q.data() + i * K);
+          std::copy_n(res.data() + v * K, K, best_rows_res.data() + i * K);
+        }
       }
     }
-    q = std::move(best_q);
-    res = std::move(best_res);
+    // Same-level vertices never predict one another (they are independent), so writing the
+    // best try's rows back restores exactly the state that try left.
+    for (size_t i = 0; i < row_count; ++i) {
+      const size_t v = rec.vertices[i];
+      std::copy_n(best_rows_q.data() + i * K, K, q.data() + v * K);
+      std::copy_n(best_rows_res.data() + i * K, K, res.data() + v * K);
+    }
     model = *best_model;
     if (want_histogram) {
       for (uint32_t v : rec.vertices) {
@@ -369,11 +376,17 @@ Coded CodeTrial(const Analysis& an, const Trial& t, uint32_t n_lo, uint32_t n_hi
   size_t basis = FrameSection(kSectionBasis, 0, EncodeBasisPayload(t.basis)).size() +
                  size_t(an.container_bytes_per_basis * double(t.K));
   std::vector<size_t> sizes(n_hi + 1, 0);
-  std::vector<std::vector<int32_t>> qs(n_hi + 1);
+  // Only the best count's coefficients are kept (each candidate's are V x K integers).
+  std::vector<int32_t> best_q, q;
+  size_t best_size = std::numeric_limits<size_t>::max();
   auto size_of = [&](uint32_t n) {
     if (sizes[n] == 0) {
       sizes[n] = HeaderBytes(n) + basis + an.grouping_sections[n].size() +
-                 EncodeCoefficients(an, t, n, offset, false, &qs[n]).total();
+                 EncodeCoefficients(an, t, n, offset, false, &q).total();
+      if (sizes[n] < best_size) {
+        best_size = sizes[n];
+        best_q.swap(q);
+      }
     }
     return sizes[n];
   };
@@ -393,7 +406,7 @@ Coded CodeTrial(const Analysis& an, const Trial& t, uint32_t n_lo, uint32_t n_hi
   Coded c;
   c.levels = best;
   c.bytes = sizes[best];
-  c.q = std::move(qs[best]);
+  c.q = std::move(best_q);
   c.error_energy = t.base_error + QuantizationError(t, c.q);
   if (want_max) c.max_error = MaxError(an, t, c.q);
   return c;
