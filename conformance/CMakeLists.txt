@@ -7,3 +7,19 @@ target_compile_options(morphpack_conformance PRIVATE ${MORPHPACK_WARNINGS})
 add_executable(make_vectors make_vectors.cpp)
 target_link_libraries(make_vectors PRIVATE morphpack_conformance morphpack_encoder morphpack_io morphpack_metrics)
 target_compile_options(make_vectors PRIVATE ${MORPHPACK_WARNINGS})
+
+# The extension validator (issue 4): morphpack-validate and its library (the runner test links
+# it). JSON through nlohmann_json; the decoder through its C API only.
+find_package(nlohmann_json 3 QUIET)
+add_library(morphpack_validate STATIC validate.cpp validate_codes.cpp validate_khronos.cpp)
+target_include_directories(morphpack_validate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(morphpack_validate PUBLIC morphpack_decoder)
+if(nlohmann_json_FOUND)
+  target_link_libraries(morphpack_validate PRIVATE nlohmann_json::nlohmann_json)
+endif()
+target_compile_definitions(morphpack_validate PRIVATE MORPHPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(morphpack_validate PRIVATE ${MORPHPACK_WARNINGS})
+
+add_executable(morphpack-validate validate_main.cpp)
+target_link_libraries(morphpack-validate PRIVATE morphpack_validate)
+target_compile_options(morphpack-validate PRIVATE ${MORPHPACK_WARNINGS})

@@ -62,3 +62,17 @@ if(NOT MORPHPACK_FUZZ)
   add_test(NAME fuzz_regressions COMMAND fuzz_replay ${_fuzz_dir}/regressions)
   set_tests_properties(fuzz_regressions PROPERTIES TIMEOUT 600)
 endif()
+
+# conformance suite
+# morphpack-validate (conformance/validate*.cpp) on the corpus of conformance/<area>/: whole
+# reports compared, every rule passing and failing, spec rules = validator codes, altered and
+# cut files (conformance/README.md). Uses the Khronos validator through node when installed
+# (MORPHPACK_CONFORMANCE_NO_KHRONOS=1 leaves it out).
+if(TARGET morphpack_validate)
+  morphpack_test(test_conformance test_conformance.cpp)
+  target_link_libraries(test_conformance PRIVATE morphpack_validate)
+  find_package(nlohmann_json 3 QUIET)
+  if(nlohmann_json_FOUND)
+    target_link_libraries(test_conformance PRIVATE nlohmann_json::nlohmann_json)
+  endif()
+endif()
