@@ -995,7 +995,8 @@ void Validator::CheckFallbackDeclared(const Ext& x) {
   }
 }
 
-double Tolerance(double x) { return std::ldexp(1.0, -16) * (1.0 + std::fabs(x)); }
+// Spec section 10: 2^-16 (1 + M), M the largest magnitude of the attribute's values.
+double Tolerance(double magnitude) { return std::ldexp(1.0, -16) * (1.0 + std::fabs(magnitude)); }
 
 struct DecoderDeleter {
   void operator()(mpk_decoder* d) const { mpk_decoder_destroy(d); }
@@ -1119,6 +1120,8 @@ void Validator::CheckStream(Ext* x) {
           lo[a] = std::min(lo[a], v);
           hi[a] = std::max(hi[a], v);
         }
+      double magnitude = 0;
+      for (size_t a = 0; a < 3; ++a) magnitude = std::max({magnitude, std::fabs(lo[a]), std::fabs(hi[a])});
       const J* jmin = Get(acc, "min");
       const J* jmax = Get(acc, "max");
       std::string problem;
@@ -1135,7 +1138,7 @@ void Validator::CheckStream(Ext* x) {
               break;
             }
             double fmn = mn.get<double>(), fmx = mx.get<double>();
-            bool good = t < 0 ? std::fabs(fmn - lo[a]) <= Tolerance(lo[a]) && std::fabs(fmx - hi[a]) <= Tolerance(hi[a])
+            bool good = t < 0 ? std::fabs(fmn - lo[a]) <= Tolerance(magnitude) && std::fabs(fmx - hi[a]) <= Tolerance(magnitude)
                               : float(fmn) == float(lo[a]) && float(fmx) == float(hi[a]);
             if (!good)
               problem = "has min[" + Str(int64_t(a)) + "] " + Num(fmn) + ", max[" + Str(int64_t(a)) + "] " +
@@ -1157,7 +1160,7 @@ void Validator::CheckStream(Ext* x) {
         size_t a = 0;
         for (; a < 3; ++a) {
           double want = value(i, a), got = d.values[i * 3 + a];
-          bool good = t < 0 ? std::fabs(got - want) <= Tolerance(want) : float(got) == float(want);
+          bool good = t < 0 ? std::fabs(got - want) <= Tolerance(magnitude) : float(got) == float(want);
           if (!good) break;
         }
         if (a < 3) {
@@ -1181,15 +1184,21 @@ void Validator::CheckStream(Ext* x) {
       DataError("/accessors/" + Str(clip.output), error);
       continue;
     }
+    auto expected = [&](size_t g, size_t t) {
+      size_t k = t / 3, a = t % 3;
+      return k < K ? s * (double(basis[k * 3 * F + a * F + g]) - double(basis[k * 3 * F + a * F]))
+                   : double(mean[a * F + g]) - double(mean[a * F]);
+    };
+    double magnitude = 0;
+    for (int64_t j = 0; j < clip.frame_count; ++j)
+      for (size_t t = 0; t < T; ++t) magnitude = std::max(magnitude, std::fabs(expected(size_t(clip.first_frame + j), t)));
     bool done = false;
     for (int64_t j = 0; j < clip.frame_count && !done; ++j) {
       const size_t g = size_t(clip.first_frame + j);
       for (size_t t = 0; t < T && !done; ++t) {
-        size_t k = t / 3, a = t % 3;
-        double want = k < K ? s * (double(basis[k * 3 * F + a * F + g]) - double(basis[k * 3 * F + a * F]))
-                            : double(mean[a * F + g]) - double(mean[a * F]);
+        double want = expected(g, t);
         double got = d.values[size_t(j) * T + t];
-        if (!(std::fabs(got - want) <= Tolerance(want))) {
+        if (!(std::fabs(got - want) <= Tolerance(magnitude))) {
           Add("FALLBACK_MISMATCH", "/accessors/" + Str(clip.output),
               "clip " + Str(int64_t(c)) + " output accessors[" + Str(clip.output) + "]: frame " + Str(j) +
                   " weight " + Str(int64_t(t)) + " is " + Num(got) + ", the decoded form is " + Num(want));

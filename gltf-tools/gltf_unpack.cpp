@@ -194,9 +194,15 @@ void DecodedFrame(const DecodedMesh& d, uint32_t g, std::vector<float>* out) {
   out->resize(size_t(V) * 3);
   for (uint32_t v = 0; v < V; ++v)
     for (uint32_t a = 0; a < 3; ++a) {
+      // In f64 from the exact integers q and the step (spec section 10), not from the f32
+      // coefficients, whose rounding would show in the fallback data.
+      const double step = d.info.coefficient_step;
       double p = d.mean[size_t(a) * F + g];
-      for (uint32_t k = 0; k < K; ++k)
-        p += double(d.coefficients[size_t(v) * K + k]) * d.basis[size_t(k) * 3 * F + size_t(a) * F + g];
+      for (uint32_t k = 0; k < K; ++k) {
+        const size_t i = size_t(v) * K + k;
+        const double c = d.quantized.empty() ? double(d.coefficients[i]) : double(d.quantized[i]) * step;
+        p += c * d.basis[size_t(k) * 3 * F + size_t(a) * F + g];
+      }
       (*out)[size_t(v) * 3 + a] = float(p);
     }
 }
@@ -347,8 +353,9 @@ Status CheckDocumentRules(const Document& doc, const std::vector<std::pair<int, 
       names.push_back("animations[" + std::to_string(c.animation) + "].samplers[" + std::to_string(c.sampler) + "].output");
       exact.push_back(false);
     }
-    auto close = [](double a, double b, bool ex) {
-      return ex ? float(a) == float(b) : std::fabs(a - b) <= std::ldexp(1.0, -16) * (1.0 + std::fabs(b));
+    // Spec section 10: within 2^-16 (1 + M), M the largest magnitude of the attribute.
+    auto close = [](double a, double b, bool ex, double magnitude) {
+      return ex ? float(a) == float(b) : std::fabs(a - b) <= std::ldexp(1.0, -16) * (1.0 + magnitude);
     };
     for (size_t i = 0; i < pairs.size(); ++i) {
       const tinygltf::Accessor& fa = m.accessors[pairs[i].first];
@@ -358,8 +365,12 @@ Status CheckDocumentRules(const Document& doc, const std::vector<std::pair<int, 
                     names[i] + " has no bufferView, but the extension is not in extensionsRequired");
       if (i < position_pairs) {
         bool ok = fa.minValues.size() == 3 && fa.maxValues.size() == 3;
+        double magnitude = 0;
+        for (size_t c = 0; c < ra.minValues.size() && c < ra.maxValues.size(); ++c)
+          magnitude = std::max({magnitude, std::fabs(ra.minValues[c]), std::fabs(ra.maxValues[c])});
         for (size_t c = 0; ok && c < 3; ++c)
-          ok = close(fa.minValues[c], ra.minValues[c], exact[i]) && close(fa.maxValues[c], ra.maxValues[c], exact[i]);
+          ok = close(fa.minValues[c], ra.minValues[c], exact[i], magnitude) &&
+               close(fa.maxValues[c], ra.maxValues[c], exact[i], magnitude);
         if (!ok) return fail("MIN_MAX_MISMATCH", names[i] + ": min/max differ from the decoded data's bounds");
       }
       if (fa.bufferView < 0) continue;
@@ -371,8 +382,10 @@ Status CheckDocumentRules(const Document& doc, const std::vector<std::pair<int, 
       std::memcpy(want.data(), rb.data.data(), want.size() * sizeof(float));
       if (got.size() != want.size())
         return fail("FALLBACK_MISMATCH", names[i] + ": element count differs from the decoded form");
+      double magnitude = 0;
+      for (float w : want) magnitude = std::max(magnitude, double(std::fabs(w)));
       for (size_t k = 0; k < got.size(); ++k)
-        if (!close(got[k], want[k], exact[i]))
+        if (!close(got[k], want[k], exact[i], magnitude))
           return fail("FALLBACK_MISMATCH", names[i] + ": value " + std::to_string(k) + " is " +
                                                std::to_string(got[k]) + ", the decoded form has " +
                                                std::to_string(want[k]));
