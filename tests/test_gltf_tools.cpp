@@ -514,3 +514,92 @@ TEST_F(GltfToolsHostile, CorruptStreamIsRejectedByUnpack) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("HEADER_MISMATCH"), std::string::npos) << r.err;
 }
+
+// The bad-input contract of README.md ("Bad input"), case by case: what each command does on
+// files it cannot use. Errors exit 1 (2 for usage) with a message naming the file and the
+// field, and leave no output; inputs the codec can use as they are (duplicate, degenerate or
+// non-manifold triangles, one frame) pack; meshes it cannot use pass through with a warning.
+class BadInputContract : public GltfTools {
+ protected:
+  void WriteObjFrames(const std::string& dir, const std::vector<std::string>& frames) const {
+    fs::create_directories(P(dir));
+    for (size_t f = 0; f < frames.size(); ++f) WriteText(P(dir + "/" + std::to_string(f) + ".obj"), frames[f]);
+  }
+  // An error: status 1, the message names `needle`, no output file, no temporary left.
+  void ExpectError(const std::string& args, const std::string& needle) const {
+    ToolRun r = Tool(args);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+    EXPECT_FALSE(Exists(P("out.glb"))) << args;
+    for (const auto& e : fs::directory_iterator(dir_))
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+};
+
+TEST_F(BadInputContract, MissingUnreadableAndUnwritablePaths) {
+  const std::string missing = Quote(P("missing.glb"));
+  ExpectError("pack " + missing + " -o " + Quote(P("out.glb")), "missing.glb: no such file");
+  ExpectError("unpack " + missing + " -o " + Quote(P("out.glb")), "missing.glb: no such file");
+  ExpectError("eval " + missing + " " + missing, "missing.glb: no such file");
+  ToolRun r = Tool("info " + missing);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("missing.glb"), std::string::npos) << r.err;
+  fs::create_directories(P("folder.glb"));
+  ExpectError("pack " + Quote(P("folder.glb")) + " -o " + Quote(P("out.glb")), "not a regular file");
+  ASSERT_EQ(Tool("sample --frames 4 --resolution 6 -o " + Quote(P("s.glb"))).exit_code, 0);
+  ExpectError("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("no-such-dir/out.glb")), "no-such-dir");
+  EXPECT_FALSE(Exists(P("no-such-dir")));
+}
+
+TEST_F(BadInputContract, FramesTheCodecCannotUseAreErrorsNamingFileAndLine) {
+  const std::string tet = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  WriteObjFrames("zero", {"# no vertices\n", "# no vertices\n"});
+  ExpectError("pack --quiet " + Quote(P("zero")) + " -o " + Quote(P("out.glb")), "0.obj: file has no vertices");
+  WriteObjFrames("inf", {tet, "v 0 0 0\nv 1 0 inf\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"});
+  ExpectError("pack --quiet " + Quote(P("inf")) + " -o " + Quote(P("out.glb")), "1.obj:2: coordinate is infinite");
+  WriteObjFrames("nan", {tet, "v 0 0 0\nv 1 0 0\nv nan 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"});
+  ExpectError("pack --quiet " + Quote(P("nan")) + " -o " + Quote(P("out.glb")), "1.obj:3");
+  WriteObjFrames("faces", {tet, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"});
+  ExpectError("pack --quiet " + Quote(P("faces")) + " -o " + Quote(P("out.glb")), "1.obj");
+  WriteObjFrames("quad2", {tet, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n"});
+  ExpectError("pack --quiet " + Quote(P("quad2")) + " -o " + Quote(P("out.glb")), "1.obj:4");
+}
+
+TEST_F(BadInputContract, AwkwardButUsableMeshesPack) {
+  // Duplicate and degenerate triangles, a non-manifold edge, a single frame: all usable.
+  std::vector<std::string> frames;
+  for (int f = 0; f < 3; ++f) {
+    frames.push_back("v 0 0 0\nv 1 0 " + std::to_string(0.1 * f) +
+                     "\nv 0 1 0\nv 0 0 1\nv 0 -1 0\nf 1 3 2\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nf 1 1 2\nf 1 2 5\n");
+  }
+  WriteObjFrames("odd", frames);
+  ToolRun r = Tool("pack --quiet " + Quote(P("odd")) + " -o " + Quote(P("odd.glb")));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ExpectValid(P("odd.glb"));
+  r = Tool("eval " + Quote(P("odd")) + " " + Quote(P("odd.glb")) + " --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  WriteObjFrames("single", {frames[0]});
+  r = Tool("pack --quiet " + Quote(P("single")) + " -o " + Quote(P("single.glb")));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ExpectValid(P("single.glb"));
+}
+
+TEST_F(BadInputContract, MeshesWithoutMorphAnimationOrTrianglesPassThroughWithAWarning) {
+  ASSERT_EQ(Tool("sample --frames 4 --resolution 6 -o " + Quote(P("s.glb"))).exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("s.gltf"))).exit_code, 0);
+  json d = json::parse(ReadText(P("s.gltf")));
+  json lines = d;
+  lines["meshes"][0]["primitives"][0]["mode"] = 1;
+  WriteText(P("lines.gltf"), lines.dump());
+  ToolRun r = Tool("pack --quiet " + Quote(P("lines.gltf")) + " -o " + Quote(P("lines.glb")));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("primitives[0]: mode 1 is not TRIANGLES"), std::string::npos) << r.err;
+  EXPECT_FALSE(GltfJson(P("lines.glb")).contains("extensionsUsed"));
+  json still = d;
+  still["animations"] = json::array();
+  WriteText(P("still.gltf"), still.dump());
+  r = Tool("pack --quiet " + Quote(P("still.gltf")) + " -o " + Quote(P("still.glb")));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("no mesh with morph-target animation"), std::string::npos) << r.err;
+  ExpectValid(P("still.glb"));
+}
