@@ -780,7 +780,9 @@ int CmdPrepare(const Args& a) {
     json t = json::array();
     for (auto& [an, tt] : ft) t.push_back({an, tt});
     info["times"] = t;
-    std::ofstream(a.get("--out") + ".times.json") << t.dump();
+    fs::path tp = a.get("--out") + ".times.json";
+    if (tp.has_parent_path()) fs::create_directories(tp.parent_path());
+    std::ofstream(tp) << t.dump();
   } else {
     Check(ReadFrameSequence({a.pos[0]}, &dm, b, e), a.pos[0]);
   }
@@ -962,21 +964,84 @@ int CmdEvalDraco(const Args& a) {
     }
     times.push_back(Now() - t0);
   }
-  // Per-frame matching (Draco's encoder reorders and may merge points frame by frame):
-  // every original vertex takes the nearest decoded point of its frame.
+  // Per-frame matching. Draco's encoder reorders points by its connectivity traversal and can
+  // merge coincident points frame by frame. Nearest decoded point per frame is exact on a
+  // lossless round trip, but at coarse quantization it can pick a neighbour's point and
+  // understate the error. So: the frames with the most common point count vote for one
+  // mapping (per vertex, the most frequent nearest point); those frames use it (it is the true
+  // correspondence when the traversal order repeats), unless it is implausible for a frame
+  // (error above 4x the nearest-point error), which then keeps the nearest-point mapping.
   DynamicMesh rem = orig;
   size_t min_points = SIZE_MAX, max_points = 0;
-  std::vector<std::pair<float, uint32_t>> nn;
-  for (uint32_t f = 0; f < orig.frame_count; ++f) {
-    const std::vector<float>& pts = frames[f];
+  std::map<size_t, uint32_t> count_frames;
+  for (const auto& pts : frames) {
     min_points = std::min(min_points, pts.size() / 3);
     max_points = std::max(max_points, pts.size() / 3);
-    KdTree tree(&pts, 3);
-    for (uint32_t v = 0; v < orig.vertex_count; ++v) {
+    ++count_frames[pts.size() / 3];
+  }
+  size_t modal = 0;
+  uint32_t modal_n = 0;
+  for (auto [c, n] : count_frames)
+    if (n > modal_n) {
+      modal = c;
+      modal_n = n;
+    }
+  const uint32_t V = orig.vertex_count;
+  std::vector<std::vector<uint32_t>> nearest(orig.frame_count, std::vector<uint32_t>(V));
+  std::vector<std::pair<float, uint32_t>> nn;
+  for (uint32_t f = 0; f < orig.frame_count; ++f) {
+    KdTree tree(&frames[f], 3);
+    for (uint32_t v = 0; v < V; ++v) {
       tree.Query(orig.frame(f) + size_t(v) * 3, 1, &nn);
-      for (int k = 0; k < 3; ++k) rem.frame(f)[v * 3 + k] = pts[size_t(nn[0].second) * 3 + k];
+      nearest[f][v] = nn[0].second;
     }
   }
+  std::vector<uint32_t> consensus(V);
+  {
+    std::vector<uint32_t> votes;
+    for (uint32_t v = 0; v < V; ++v) {
+      votes.clear();
+      for (uint32_t f = 0; f < orig.frame_count; ++f)
+        if (frames[f].size() / 3 == modal) votes.push_back(nearest[f][v]);
+      std::sort(votes.begin(), votes.end());
+      uint32_t best = votes.empty() ? 0 : votes[0], run = 0, best_run = 0;
+      for (size_t i = 0; i < votes.size(); ++i) {
+        run = (i > 0 && votes[i] == votes[i - 1]) ? run + 1 : 1;
+        if (run > best_run) {
+          best_run = run;
+          best = votes[i];
+        }
+      }
+      consensus[v] = best;
+    }
+  }
+  uint32_t consensus_frames = 0, differing = 0;
+  for (uint32_t f = 0; f < orig.frame_count; ++f) {
+    const std::vector<float>& pts = frames[f];
+    const std::vector<uint32_t>* use = &nearest[f];
+    if (pts.size() / 3 == modal) {
+      double e_near = 0, e_cons = 0;
+      for (uint32_t v = 0; v < V; ++v)
+        for (int k = 0; k < 3; ++k) {
+          double o = orig.frame(f)[v * 3 + k];
+          e_near += std::pow(o - pts[size_t(nearest[f][v]) * 3 + k], 2);
+          e_cons += std::pow(o - pts[size_t(consensus[v]) * 3 + k], 2);
+        }
+      if (e_cons <= 16.0 * e_near + 1e-30) {  // squared errors: 4x in distance
+        use = &consensus;
+        ++consensus_frames;
+        for (uint32_t v = 0; v < V; ++v) differing += consensus[v] != nearest[f][v];
+      }
+    }
+    for (uint32_t v = 0; v < V; ++v)
+      for (int k = 0; k < 3; ++k) rem.frame(f)[v * 3 + k] = pts[size_t((*use)[v]) * 3 + k];
+  }
+  // The nearest-point-only figure, for comparison.
+  DynamicMesh rem_near = orig;
+  for (uint32_t f = 0; f < orig.frame_count; ++f)
+    for (uint32_t v = 0; v < V; ++v)
+      for (int k = 0; k < 3; ++k) rem_near.frame(f)[v * 3 + k] = frames[f][size_t(nearest[f][v]) * 3 + k];
+  const double kg_nearest = KGError(orig, rem_near);
   json j = ErrorJson(orig, rem);
   j["method"] = "draco";
   j["tag"] = a.get("--tag");
@@ -984,6 +1049,9 @@ int CmdEvalDraco(const Args& a) {
   j["bpfv"] = 8.0 * double(total) / (double(orig.frame_count) * orig.vertex_count);
   j["decode_s"] = Median(times);
   j["decode_reps"] = reps;
+  j["kg_nearest_point_matching"] = kg_nearest;
+  j["consensus_frames"] = consensus_frames;
+  j["consensus_vs_nearest_differing"] = differing;
   j["decoded_points_min"] = min_points;
   j["decoded_points_max"] = max_points;
   j["vertices"] = orig.vertex_count;

@@ -211,16 +211,55 @@ std::vector<Triangle> DecimationMesh::TrianglesAtStep(uint32_t step) const {
 
 namespace {
 
+// Edges of the alive triangles with three distinct corners: for each edge, the triangles on
+// it with their corner opposite the edge, and the smallest slot among those whose opposite
+// corner is decoded (the parallelogram partner of spec A.7.1, kept as vertices are decoded).
+struct EdgeTable {
+  std::unordered_map<uint64_t, uint32_t> index;
+  std::vector<uint32_t> offsets;                      // CSR over edges
+  std::vector<std::pair<uint32_t, uint32_t>> entries;  // (triangle, opposite corner), by slot
+  std::vector<uint32_t> partner;                       // smallest slot with decoded opposite corner
+
+  static uint64_t Key(uint32_t a, uint32_t b) {
+    return a < b ? (uint64_t(a) << 32) | b : (uint64_t(b) << 32) | a;
+  }
+  explicit EdgeTable(const DecimationMesh& mesh) {
+    std::vector<std::pair<uint64_t, std::pair<uint32_t, uint32_t>>> all;
+    for (size_t t = 0; t < mesh.triangle_slots(); ++t) {
+      if (!mesh.TriangleAlive(t)) continue;
+      const Triangle& tri = mesh.triangle(t);
+      if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
+      for (int e = 0; e < 3; ++e) {
+        all.push_back({Key(tri[size_t(e)], tri[size_t((e + 1) % 3)]), {uint32_t(t), tri[size_t((e + 2) % 3)]}});
+      }
+    }
+    std::sort(all.begin(), all.end());
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (i == 0 || all[i].first != all[i - 1].first) {
+        index[all[i].first] = uint32_t(offsets.size());
+        offsets.push_back(uint32_t(entries.size()));
+      }
+      entries.push_back(all[i].second);
+    }
+    offsets.push_back(uint32_t(entries.size()));
+    partner.assign(offsets.size() - 1, kNoVertex);
+  }
+  uint32_t Find(uint32_t a, uint32_t b) const {
+    auto it = index.find(Key(a, b));
+    return it == index.end() ? kNoVertex : it->second;
+  }
+};
+
 // The parallelogram configurations that can predict undecoded vertex x now: for each alive
-// triangle (a, b, x) in ascending triangle index with a and b decoded, the lowest-index other
-// alive triangle on edge (a, b) whose third vertex c is decoded gives a + b - c. Also counts
-// the triangles with two decoded vertices (the fallback when no parallelogram exists).
+// triangle (a, b, x) in ascending triangle index with a and b decoded (a gate triangle), the
+// edge's partner, if any, gives a + b - c. Also counts the gate triangles (the fallback when
+// no parallelogram exists).
 struct Gate {
   uint32_t parallelograms = 0;
   uint32_t triangles = 0;
 };
 
-Gate Evaluate(const DecimationMesh& mesh, const std::vector<uint8_t>& decoded, uint32_t x,
+Gate Evaluate(const DecimationMesh& mesh, const EdgeTable& edges, const std::vector<uint8_t>& decoded, uint32_t x,
               std::vector<uint32_t>* refs, uint32_t* fallback_a, uint32_t* fallback_b) {
   Gate g;
   std::vector<uint32_t> fan = mesh.Incident(x);
@@ -235,27 +274,16 @@ Gate Evaluate(const DecimationMesh& mesh, const std::vector<uint8_t>& decoded, u
       *fallback_b = b;
     }
     g.triangles++;
-    uint32_t best = kNoVertex, best_c = kNoVertex;
-    // Scan the smaller fan of the edge's two ends: a hub at one end costs nothing extra.
-    const auto& fa = mesh.Incident(a);
-    const auto& fb = mesh.Incident(b);
-    const uint32_t other = fa.size() <= fb.size() ? b : a;
-    for (uint32_t o : fa.size() <= fb.size() ? fa : fb) {
-      if (o == t || (best != kNoVertex && o >= best)) continue;
-      const Triangle& ot = mesh.triangle(o);
-      bool has_other = ot[0] == other || ot[1] == other || ot[2] == other;
-      if (!has_other) continue;
-      uint32_t c = kNoVertex;
-      for (uint32_t u : ot) {
-        if (u != a && u != b) c = u;
-      }
-      if (c == kNoVertex || c == x || !decoded[c]) continue;
-      best = o;
-      best_c = c;
+    const uint32_t e = edges.Find(a, b);
+    const uint32_t partner = e == kNoVertex ? kNoVertex : edges.partner[e];
+    if (partner == kNoVertex) continue;
+    const Triangle& ot = mesh.triangle(partner);
+    uint32_t c = kNoVertex;
+    for (uint32_t u : ot) {
+      if (u != a && u != b) c = u;
     }
-    if (best == kNoVertex) continue;
     g.parallelograms++;
-    if (refs) refs->insert(refs->end(), {a, b, best_c});
+    if (refs) refs->insert(refs->end(), {a, b, c});
   }
   return g;
 }
@@ -266,6 +294,7 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
   const uint32_t n = mesh.vertex_count();
   std::vector<uint8_t> decoded(n, 0);
   std::vector<Gate> gates(n);
+  EdgeTable edges(mesh);
   CoarseOrder order;
   uint32_t previous_root = kNoVertex;
   // Candidates by (most parallelograms, most decoded triangles, lowest index).
@@ -288,12 +317,13 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
       return;
     }
     if (in_set[x]) candidates.erase(Key{-int64_t(gates[x].parallelograms), -int64_t(gates[x].triangles), x});
-    gates[x] = Evaluate(mesh, decoded, x, nullptr, nullptr, nullptr);
+    gates[x] = Evaluate(mesh, edges, decoded, x, nullptr, nullptr, nullptr);
     in_set[x] = gates[x].triangles > 0;
     if (in_set[x]) candidates.insert(Key{-int64_t(gates[x].parallelograms), -int64_t(gates[x].triangles), x});
   };
-  // Decoding u changes the gates of its neighbours (u as a or b) and of the vertices across
-  // the far edges of its triangles (u as c).
+  // Decoding u changes the gates of its neighbours (u as a or b: their gate triangles), and,
+  // when an edge opposite u gets its first partner, of the vertices opposite that edge (u as
+  // c). Each edge gets its first partner once, so the whole traversal is O(T log V).
   auto decode = [&](uint32_t u, CoarsePredictor p, std::initializer_list<uint32_t> refs) {
     CoarseStep s{u, p, uint32_t(order.refs.size()), 0};
     for (uint32_t r : refs) {
@@ -312,19 +342,14 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
     for (uint32_t t : mesh.Incident(u)) {
       const Triangle& tri = mesh.triangle(t);
       for (uint32_t v : tri) touched.push_back(v);
-      for (int e = 0; e < 3; ++e) {
-        uint32_t a = tri[e], b = tri[(e + 1) % 3];
-        if (a == u || b == u) continue;
-        const bool a_smaller = mesh.Incident(a).size() <= mesh.Incident(b).size();
-        const uint32_t other = a_smaller ? b : a;
-        for (uint32_t o : a_smaller ? mesh.Incident(a) : mesh.Incident(b)) {
-          if (o == t) continue;
-          const Triangle& ot = mesh.triangle(o);
-          if (ot[0] == other || ot[1] == other || ot[2] == other) {
-            for (uint32_t v : ot) far.push_back(v);
-          }
-        }
+      if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
+      int at = tri[0] == u ? 0 : (tri[1] == u ? 1 : 2);
+      const uint32_t e = edges.Find(tri[size_t((at + 1) % 3)], tri[size_t((at + 2) % 3)]);
+      if (e == kNoVertex) continue;
+      if (edges.partner[e] == kNoVertex) {
+        for (uint32_t i = edges.offsets[e]; i < edges.offsets[e + 1]; ++i) far.push_back(edges.entries[i].second);
       }
+      if (t < edges.partner[e]) edges.partner[e] = t;
     }
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
@@ -368,7 +393,7 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
       uint32_t x = std::get<2>(*candidates.begin());
       refs.clear();
       uint32_t fa = kNoVertex, fb = kNoVertex;
-      Gate g = Evaluate(mesh, decoded, x, &refs, &fa, &fb);
+      Gate g = Evaluate(mesh, edges, decoded, x, &refs, &fa, &fb);
       if (g.triangles == 0) {
         // Only a hub gets here: no triangle with two decoded corners. Its lowest decoded
         // neighbour predicts it, or, with none, the previous component's first vertex.

@@ -362,9 +362,13 @@ Status ParseOff(const std::string& path, const std::string& text, ParsedMesh* m)
         nf > std::numeric_limits<uint32_t>::max()) {
       return ParseError(path, line, "expected 'V F E' counts (negative or too large)");
     }
-    m->positions.reserve(size_t(nv) * 3);
-    m->triangles.reserve(size_t(nf) * 3);
-    m->triangle_lines.reserve(size_t(nf));
+    // The counts are untrusted: reserve no more than the file's bytes can hold (every vertex
+    // or face line takes at least 2 bytes), so a header claiming billions is a parse error
+    // when the lines run out, not an allocation failure.
+    const size_t cap = text.size() / 2 + 1;
+    m->positions.reserve(std::min<size_t>(size_t(nv), cap) * 3);
+    m->triangles.reserve(std::min<size_t>(size_t(nf), cap) * 3);
+    m->triangle_lines.reserve(std::min<size_t>(size_t(nf), cap));
     state = nv > 0 ? kVertices : (nf > 0 ? kFaces : kDone);
     return Status::Ok();
   };
