@@ -7,7 +7,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "conformance/vectors.hpp"
@@ -43,13 +42,16 @@ TEST(ConformanceVectors, EveryVectorDecodesBitExactAtEveryLevelPrefix) {
     std::stringstream ss;
     ss << jf.rdbuf();
     const std::string json = ss.str();
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(json, m, std::regex("\"quantizedHashFnv1a64\": \\[([^\\]]*)\\]")));
+    // The hashes: the 16-hex-digit strings of the "quantizedHashFnv1a64" array.
+    const std::string field = "\"quantizedHashFnv1a64\": [";
+    const size_t start = json.find(field);
+    ASSERT_NE(start, std::string::npos);
+    const size_t end = json.find(']', start);
+    ASSERT_NE(end, std::string::npos);
     std::vector<uint64_t> hashes;
-    const std::string list = m[1].str();
-    std::regex hex("\"([0-9a-f]{16})\"");
-    for (auto it = std::sregex_iterator(list.begin(), list.end(), hex); it != std::sregex_iterator(); ++it) {
-      hashes.push_back(std::stoull((*it)[1].str(), nullptr, 16));
+    for (size_t q = json.find('"', start + field.size()); q < end; q = json.find('"', q + 18)) {
+      ASSERT_LT(q + 17, json.size());
+      hashes.push_back(std::stoull(json.substr(q + 1, 16), nullptr, 16));
     }
     VectorExpectation e;
     Status st = ComputeExpectation(ReadBytes(dir + name + ".mpk"), &e);
