@@ -21,6 +21,15 @@ foreach(t IN LISTS MORPHPACK_FUZZ_TARGETS)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
 
+# The glTF reader paths (validator and converter); needs the tools (MORPHPACK_BUILD_TOOLS=ON).
+# Seeds: the conformance corpus (conformance/<area>/*.glb|.gltf).
+if(TARGET morphpack_gltf AND TARGET morphpack_validate)
+  add_executable(fuzz_gltf fuzz_gltf.cpp)
+  target_link_libraries(fuzz_gltf PRIVATE morphpack_gltf morphpack_validate)
+  target_compile_options(fuzz_gltf PRIVATE ${MORPHPACK_WARNINGS})
+  target_link_options(fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()
+
 # Seed corpora from the project's own generated samples (MakeSampleSequence + Encode +
 # PackContainer): make_fuzz_seeds OUTDIR writes OUTDIR/<target>/...
 add_executable(make_fuzz_seeds make_seeds.cpp)
