@@ -740,8 +740,10 @@ void Validator::CheckPrimitives(Ext* x) {
       }
       bool in_range = true;
       for (double v : d.values) {
-        if (v < 0 || v >= double(n_p)) in_range = false;
-        tri.push_back(uint32_t(v));
+        // Out-of-range and NaN values are reported, never converted (that would be UB).
+        const bool good = v >= 0 && v < double(n_p);
+        if (!good) in_range = false;
+        tri.push_back(good ? uint32_t(v) : 0u);
       }
       if (!in_range) {
         DataError("/accessors/" + Str(ia), "an index is not below the POSITION count " + Str(n_p));

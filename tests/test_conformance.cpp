@@ -11,6 +11,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <iterator>
+#include <vector>
 #include <cstring>
 #include <iostream>
 #include <fstream>
@@ -277,4 +280,21 @@ TEST(ConformanceRobustness, RandomJsonEditsNeverCrash) {
     with_errors += r.Count(mpvalidate::kError) > 0;
   }
   EXPECT_GT(with_errors, 200);
+}
+
+// Inputs on which fuzz_gltf once found undefined behaviour in the validator (fuzz/README.md);
+// the sanitizer build of CI turns any relapse into a failure.
+TEST(ConformanceRobustness, FuzzFindingsOfTheGltfReaderReplay) {
+  const std::string dir = std::string(MORPHPACK_SOURCE_DIR) + "/fuzz/regressions/fuzz_gltf";
+  size_t count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    std::ifstream f(entry.path(), std::ios::binary);
+    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    mpvalidate::Options options;
+    options.khronos = false;
+    mpvalidate::Report report = mpvalidate::ValidateBytes(bytes, entry.path().filename().string(), "", options);
+    EXPECT_GE(report.Count(0), 1) << entry.path() << " is invalid and must be reported as such";
+    ++count;
+  }
+  EXPECT_GE(count, 1u);
 }
