@@ -702,7 +702,7 @@ std::vector<uint8_t> PackContainer(const DynamicMesh& mesh, const EncodeResult& 
 }
 
 namespace {
-Status FromDecoder(mpk_decoder* d, uint32_t V, uint32_t F, int levels, DynamicMesh* out) {
+Status FromDecoder(mpk_decoder* d, uint32_t V, uint32_t F, DynamicMesh* out) {
   out->vertex_count = V;
   out->frame_count = F;
   size_t count = 0;
@@ -715,7 +715,6 @@ Status FromDecoder(mpk_decoder* d, uint32_t V, uint32_t F, int levels, DynamicMe
     r = mpk_decoder_get_positions(d, f, out->frame(f), 3);
     if (r != MPK_OK) return Status::Error(StatusCode::kCorrupt, mpk_result_string(r));
   }
-  (void)levels;
   return Status::Ok();
 }
 
@@ -744,7 +743,7 @@ Status DecodeSections(const std::vector<EncodedSection>& sections, const std::ve
     r = mpk_decoder_add_section(d, sections[i].bytes.data(), sections[i].bytes.size());
     if (r != MPK_OK) return DecoderError(r, d, "section " + std::to_string(i));
   }
-  return FromDecoder(d, info.vertex_count, info.frame_count, levels, out);
+  return FromDecoder(d, info.vertex_count, info.frame_count, out);
 }
 
 Status DecodeContainer(const std::vector<uint8_t>& bytes, DynamicMesh* out, int levels) {
