@@ -28,43 +28,46 @@ std::vector<uint8_t> CoefficientClasses(const std::vector<float>& basis_steps) {
 CoefficientModel::CoefficientModel(const std::vector<uint8_t>& classes)
     : basis_count_(uint32_t(classes.size())), classes_(classes), contexts_(size_t(3) * kBuckets * 4 * 4) {}
 
-IntegerContext* CoefficientModel::Context(int kind, uint32_t k, int32_t previous,
-                                          const int32_t* const* refs, int ref_count) {
-  // previous: |residual| of coefficient k-1 of the same vertex, 0/1/2+, and 3 for k = 0.
-  int prev = k == 0 ? 3 : (previous == 0 ? 0 : (std::abs(previous) == 1 ? 1 : 2));
-  // neighbourhood: mean |residual| of coefficient k over the reference vertices:
-  // 0 if all zero, then <= 1/2, <= 3/2, more.
-  int nb = 0;
-  if (ref_count > 0) {
-    int64_t sum = 0;
-    for (int i = 0; i < ref_count; ++i) sum += std::abs(int64_t(refs[i][k]));
-    if (sum == 0) {
-      nb = 0;
-    } else if (2 * sum <= ref_count) {
-      nb = 1;
-    } else if (2 * sum <= 3 * int64_t(ref_count)) {
-      nb = 2;
-    } else {
-      nb = 3;
-    }
+void CoefficientModel::NeighbourClasses(const int32_t* const* refs, int ref_count) {
+  // Class of the mean |residual| of coefficient k over the reference vertices (spec A.8.4):
+  // 0 if all zero, then <= 1/2, <= 3/2, more. References outer and k inner, so that the
+  // sums run over contiguous rows (this is the decoder's hot loop).
+  const uint32_t K = basis_count_;
+  nb_sum_.assign(K, 0);
+  int64_t* sum = nb_sum_.data();
+  for (int i = 0; i < ref_count; ++i) {
+    const int32_t* row = refs[i];
+    for (uint32_t k = 0; k < K; ++k) sum[k] += row[k] < 0 ? -int64_t(row[k]) : int64_t(row[k]);
   }
-  size_t index = ((size_t(kind) * kBuckets + size_t(classes_[k])) * 4 + size_t(prev)) * 4 + size_t(nb);
+  nb_class_.resize(K);
+  const int64_t n = ref_count;
+  for (uint32_t k = 0; k < K; ++k) {
+    const int64_t s = sum[k];
+    nb_class_[k] = uint8_t(n == 0 || s == 0 ? 0 : (2 * s <= n ? 1 : (2 * s <= 3 * n ? 2 : 3)));
+  }
+}
+
+IntegerContext* CoefficientModel::Context(int kind, uint32_t k, int32_t previous) {
+  // previous: |residual| of coefficient k-1 of the same vertex, 0/1/2+, and 3 for k = 0.
+  const int prev = k == 0 ? 3 : (previous == 0 ? 0 : (previous == 1 || previous == -1 ? 1 : 2));
+  const size_t index =
+      ((size_t(kind) * kBuckets + size_t(classes_[k])) * 4 + size_t(prev)) * 4 + size_t(nb_class_[k]);
   return &contexts_[index];
 }
 
 void CoefficientModel::Encode(RangeEncoder* enc, int kind, const int32_t* residual,
                               const int32_t* const* refs, int ref_count) {
+  NeighbourClasses(refs, ref_count);
   for (uint32_t k = 0; k < basis_count_; ++k) {
-    IntegerContext* ctx = Context(kind, k, k ? residual[k - 1] : 0, refs, ref_count);
-    EncodeInteger(enc, ctx, residual[k]);
+    EncodeInteger(enc, Context(kind, k, k ? residual[k - 1] : 0), residual[k]);
   }
 }
 
 bool CoefficientModel::Decode(RangeDecoder* dec, int kind, int32_t* residual,
                               const int32_t* const* refs, int ref_count) {
+  NeighbourClasses(refs, ref_count);
   for (uint32_t k = 0; k < basis_count_; ++k) {
-    IntegerContext* ctx = Context(kind, k, k ? residual[k - 1] : 0, refs, ref_count);
-    if (!DecodeInteger(dec, ctx, &residual[k])) return false;
+    if (!DecodeInteger(dec, Context(kind, k, k ? residual[k - 1] : 0), &residual[k])) return false;
   }
   return true;
 }
@@ -86,12 +89,18 @@ void PredictCoarse(const CoarseStep& step, const uint32_t* refs, const int32_t* 
       for (uint32_t k = 0; k < K; ++k) out[k] = FloorDiv(int64_t(row(0)[k]) + row(1)[k] + 1, 2);
       break;
     case CoarsePredictor::kParallelogram: {
-      // m parallelograms a + b - c, averaged with the rounding of spec A.8.3.
+      // m parallelograms a + b - c, averaged with the rounding of spec A.8.3. Sums over
+      // contiguous rows first (the decoder's hot loop), then the rounding.
       const uint32_t m = step.ref_count / 3;
-      for (uint32_t k = 0; k < K; ++k) {
-        int64_t sum = 0;
-        for (uint32_t i = 0; i < m; ++i) sum += int64_t(row(3 * i)[k]) + row(3 * i + 1)[k] - row(3 * i + 2)[k];
-        out[k] = m == 1 ? sum : NeighbourhoodAverage(sum, m);
+      for (uint32_t k = 0; k < K; ++k) out[k] = 0;
+      for (uint32_t i = 0; i < m; ++i) {
+        const int32_t* a = row(3 * i);
+        const int32_t* b = row(3 * i + 1);
+        const int32_t* c = row(3 * i + 2);
+        for (uint32_t k = 0; k < K; ++k) out[k] += int64_t(a[k]) + b[k] - c[k];
+      }
+      if (m > 1) {
+        for (uint32_t k = 0; k < K; ++k) out[k] = NeighbourhoodAverage(out[k], m);
       }
       break;
     }
@@ -99,11 +108,12 @@ void PredictCoarse(const CoarseStep& step, const uint32_t* refs, const int32_t* 
 }
 
 void PredictAverage(const uint32_t* link, uint32_t link_size, const int32_t* q, uint32_t K, int64_t* out) {
-  for (uint32_t k = 0; k < K; ++k) {
-    int64_t sum = 0;
-    for (uint32_t i = 0; i < link_size; ++i) sum += q[size_t(link[i]) * K + k];
-    out[k] = NeighbourhoodAverage(sum, link_size);
+  for (uint32_t k = 0; k < K; ++k) out[k] = 0;
+  for (uint32_t i = 0; i < link_size; ++i) {
+    const int32_t* row = q + size_t(link[i]) * K;
+    for (uint32_t k = 0; k < K; ++k) out[k] += row[k];
   }
+  for (uint32_t k = 0; k < K; ++k) out[k] = NeighbourhoodAverage(out[k], link_size);
 }
 
 Adjacency BuildAdjacency(uint32_t vertex_count, const std::vector<Triangle>& triangles) {
@@ -148,7 +158,7 @@ void PredictLevel(const uint32_t* link, uint32_t link_size, const int32_t* q, ui
       c += NeighbourhoodAverage(sum, e - b) - qu;
     }
     // round((4a - alpha c) / (4n)), half up: floor((8a - 2 alpha c + 4n) / (8n)).
-    out[k] = FloorDiv(8 * a - 2 * int64_t(alpha) * c + 4 * n, 8 * n);
+    out[k] = FloorDivFast(8 * a - 2 * int64_t(alpha) * c + 4 * n, 8 * n);
   }
 }
 

@@ -64,27 +64,6 @@ RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size
   if (code_ == 0xFFFFFFFFu) corrupt_ = true;
 }
 
-int RangeDecoder::Decode(BitModel* model) {
-  uint32_t bound = (range_ >> 12) * model->P12();
-  int bit;
-  if (code_ < bound) {
-    range_ = bound;
-    bit = 0;
-  } else {
-    code_ -= bound;
-    range_ -= bound;
-    bit = 1;
-  }
-  model->Update(bit);
-  while (range_ < kTop) {
-    range_ <<= 8;
-    code_ = (code_ << 8) | Next();
-  }
-  // A valid stream keeps code < range; anything else is corrupt (and would decode garbage).
-  if (code_ >= range_) corrupt_ = true;
-  return bit;
-}
-
 uint32_t RangeDecoder::DecodeDirect(int bit_count) {
   uint32_t value = 0;
   for (int i = 0; i < bit_count; ++i) {
@@ -119,31 +98,6 @@ void EncodeInteger(RangeEncoder* enc, IntegerContext* ctx, int32_t value) {
   for (int i = 0; i < n; ++i) enc->Encode(&ctx->escape[i], 1);
   enc->Encode(&ctx->escape[n], 0);
   enc->EncodeDirect(rest & ((1u << n) - 1u), n);
-}
-
-bool DecodeInteger(RangeDecoder* dec, IntegerContext* ctx, int32_t* value) {
-  if (dec->Decode(&ctx->zero) == 0) {
-    *value = 0;
-    return !dec->Failed();
-  }
-  int negative = dec->Decode(&ctx->sign);
-  uint32_t magnitude = 0;
-  int i = 0;
-  for (; i < IntegerContext::kUnaryLimit; ++i) {
-    if (!dec->Decode(&ctx->unary[i])) break;
-  }
-  magnitude = uint32_t(i);
-  if (i == IntegerContext::kUnaryLimit) {
-    int n = 0;
-    while (dec->Decode(&ctx->escape[n])) {
-      if (++n > IntegerContext::kMaxEscapeBits - 1) return false;  // spec A.4.5: invalid
-    }
-    uint32_t rest = (1u << n) | dec->DecodeDirect(n);
-    magnitude = uint32_t(IntegerContext::kUnaryLimit) + rest - 1;
-  }
-  int64_t v = int64_t(magnitude) + 1;
-  *value = int32_t(negative ? -v : v);
-  return !dec->Failed();
 }
 
 double IntegerCost(const IntegerContext& ctx, int32_t value) {

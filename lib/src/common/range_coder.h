@@ -58,7 +58,27 @@ class RangeDecoder {
  public:
   // Reads the 5 initial bytes; the first must be 0 (spec A.4.1), else Corrupt() is set.
   RangeDecoder(const uint8_t* data, size_t size);
-  int Decode(BitModel* model);
+  // Inline: the residual decoder spends most of its time here (docs/benchmark.md).
+  int Decode(BitModel* model) {
+    const uint32_t bound = (range_ >> 12) * model->P12();
+    int bit;
+    if (code_ < bound) {
+      range_ = bound;
+      bit = 0;
+    } else {
+      code_ -= bound;
+      range_ -= bound;
+      bit = 1;
+    }
+    model->Update(bit);
+    while (range_ < (1u << 24)) {
+      range_ <<= 8;
+      code_ = (code_ << 8) | Next();
+    }
+    // A valid stream keeps code < range; anything else is corrupt (and would decode garbage).
+    if (code_ >= range_) corrupt_ = true;
+    return bit;
+  }
   uint32_t DecodeDirect(int bit_count);
   // True once the decoder needed a byte past the end (Truncated()) or saw a state no
   // encoder produces (Corrupt()).
@@ -97,7 +117,31 @@ struct IntegerContext {
 
 void EncodeInteger(RangeEncoder* enc, IntegerContext* ctx, int32_t value);
 // Returns false on a value that cannot be represented (escape too long): a corrupt stream.
-bool DecodeInteger(RangeDecoder* dec, IntegerContext* ctx, int32_t* value);
+// Inline for the same reason as RangeDecoder::Decode.
+inline bool DecodeInteger(RangeDecoder* dec, IntegerContext* ctx, int32_t* value) {
+  if (dec->Decode(&ctx->zero) == 0) {
+    *value = 0;
+    return !dec->Failed();
+  }
+  int negative = dec->Decode(&ctx->sign);
+  uint32_t magnitude = 0;
+  int i = 0;
+  for (; i < IntegerContext::kUnaryLimit; ++i) {
+    if (!dec->Decode(&ctx->unary[i])) break;
+  }
+  magnitude = uint32_t(i);
+  if (i == IntegerContext::kUnaryLimit) {
+    int n = 0;
+    while (dec->Decode(&ctx->escape[n])) {
+      if (++n > IntegerContext::kMaxEscapeBits - 1) return false;  // spec A.4.5: invalid
+    }
+    uint32_t rest = (1u << n) | dec->DecodeDirect(n);
+    magnitude = uint32_t(IntegerContext::kUnaryLimit) + rest - 1;
+  }
+  int64_t v = int64_t(magnitude) + 1;
+  *value = int32_t(negative ? -v : v);
+  return !dec->Failed();
+}
 // Estimated cost in bits of coding value with ctx, without changing ctx.
 double IntegerCost(const IntegerContext& ctx, int32_t value);
 

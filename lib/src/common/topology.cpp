@@ -1,7 +1,8 @@
 #include "common/topology.h"
 
 #include <algorithm>
-#include <set>
+#include <functional>
+#include <queue>
 #include <tuple>
 
 #include "common/bitstream.h"
@@ -9,17 +10,26 @@
 namespace morphpack {
 
 DecimationMesh::DecimationMesh(uint32_t vertex_count, const uint32_t* indices, size_t triangle_count)
-    : incident_(vertex_count), alive_vertex_(vertex_count, 1), degree_(vertex_count, 0) {
+    : incident_(vertex_count), alive_vertex_(vertex_count, 1) {
   triangles_.reserve(triangle_count);
+  birth_.reserve(triangle_count);
+  death_.reserve(triangle_count);
+  slot_.reserve(triangle_count);
   for (size_t t = 0; t < triangle_count; ++t) {
     // A degenerate triangle is listed once per distinct vertex, so that vertex can never be
     // removed (its fan is not a simple fan), whatever its repetition.
     AddTriangle({indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]}, 0);
   }
-  // Degrees (distinct neighbours), kept up to date by ApplyRemoval: O(1) queries even at
-  // hubs, where recounting would make one step quadratic.
+}
+
+void DecimationMesh::EnsureDecimationState() const {
+  if (decimation_ready_) return;
+  // Built on first use: a stream without levels (the common case) never needs degrees or
+  // the edge counts, and building them is a large part of a decoder's setup time.
+  const uint32_t n = vertex_count();
+  degree_.assign(n, 0);
   std::vector<uint32_t> all;
-  for (uint32_t v = 0; v < vertex_count; ++v) {
+  for (uint32_t v = 0; v < n; ++v) {
     all.clear();
     for (uint32_t t : incident_[v]) {
       for (uint32_t u : triangles_[t]) {
@@ -29,6 +39,18 @@ DecimationMesh::DecimationMesh(uint32_t vertex_count, const uint32_t* indices, s
     std::sort(all.begin(), all.end());
     degree_[v] = uint32_t(std::unique(all.begin(), all.end()) - all.begin());
   }
+  // Degrees (distinct neighbours) are kept up to date by ApplyRemoval: O(1) queries even at
+  // hubs, where recounting would make one step quadratic.
+  edges_.clear();
+  for (size_t t = 0; t < triangles_.size(); ++t) {
+    if (death_[t] != kAlive) continue;
+    const Triangle& tri = triangles_[t];
+    for (int e = 0; e < 3; ++e) {
+      uint32_t a = tri[size_t(e)], b = tri[size_t((e + 1) % 3)];
+      if (a != b) edges_[EdgeKey(a, b)]++;
+    }
+  }
+  decimation_ready_ = true;
 }
 
 void DecimationMesh::AddTriangle(const Triangle& tri, uint32_t step) {
@@ -45,6 +67,7 @@ void DecimationMesh::AddTriangle(const Triangle& tri, uint32_t step) {
     incident_[tri[size_t(c)]].push_back(id);
   }
   slot_.push_back(slot);
+  if (!decimation_ready_) return;  // EnsureDecimationState counts it when first needed
   for (int e = 0; e < 3; ++e) {
     uint32_t a = tri[size_t(e)], b = tri[size_t((e + 1) % 3)];
     if (a != b) edges_[EdgeKey(a, b)]++;
@@ -66,9 +89,13 @@ void DecimationMesh::Unlink(uint32_t u, uint32_t t) {
   list.pop_back();
 }
 
-uint32_t DecimationMesh::Degree(uint32_t v) const { return degree_[v]; }
+uint32_t DecimationMesh::Degree(uint32_t v) const {
+  EnsureDecimationState();
+  return degree_[v];
+}
 
 bool DecimationMesh::HasEdge(uint32_t a, uint32_t b) const {
+  EnsureDecimationState();
   const auto& ia = incident_[a];
   const auto& ib = incident_[b];
   const auto& shorter = ia.size() <= ib.size() ? ia : ib;
@@ -82,6 +109,7 @@ bool DecimationMesh::HasEdge(uint32_t a, uint32_t b) const {
 }
 
 bool DecimationMesh::PlanRemoval(uint32_t v, RemovalPlan* plan) const {
+  EnsureDecimationState();
   const auto& fan = incident_[v];
   const size_t n = fan.size();
   if (n < 3 || n > kMaxRemovableDegree) return false;
@@ -174,6 +202,7 @@ bool DecimationMesh::PlanRemoval(uint32_t v, RemovalPlan* plan) const {
 }
 
 void DecimationMesh::ApplyRemoval(uint32_t v, const RemovalPlan& plan, uint32_t step) {
+  EnsureDecimationState();
   // Copy: Unlink reorders the lists being walked.
   const std::vector<uint32_t> fan = incident_[v];
   for (uint32_t t : fan) {
@@ -211,43 +240,90 @@ std::vector<Triangle> DecimationMesh::TrianglesAtStep(uint32_t step) const {
 
 namespace {
 
-// Edges of the alive triangles with three distinct corners: for each edge, the triangles on
-// it with their corner opposite the edge, and the smallest slot among those whose opposite
-// corner is decoded (the parallelogram partner of spec A.7.1, kept as vertices are decoded).
-struct EdgeTable {
-  std::unordered_map<uint64_t, uint32_t> index;
-  std::vector<uint32_t> offsets;                      // CSR over edges
-  std::vector<std::pair<uint32_t, uint32_t>> entries;  // (triangle, opposite corner), by slot
-  std::vector<uint32_t> partner;                       // smallest slot with decoded opposite corner
-
-  static uint64_t Key(uint32_t a, uint32_t b) {
-    return a < b ? (uint64_t(a) << 32) | b : (uint64_t(b) << 32) | a;
-  }
-  explicit EdgeTable(const DecimationMesh& mesh) {
-    std::vector<std::pair<uint64_t, std::pair<uint32_t, uint32_t>>> all;
+// The alive triangles around each vertex in ascending triangle index (spec A.7.1 visits gate
+// triangles in that order), as one flat array: built once, so that evaluating a gate neither
+// copies nor sorts.
+struct Fans {
+  std::vector<uint32_t> offsets;  // V + 1
+  std::vector<uint32_t> tris;
+  explicit Fans(const DecimationMesh& mesh) {
+    const uint32_t n = mesh.vertex_count();
+    offsets.assign(size_t(n) + 1, 0);
+    for (uint32_t v = 0; v < n; ++v) offsets[v + 1] = offsets[v] + uint32_t(mesh.Incident(v).size());
+    tris.resize(offsets[n]);
+    std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
     for (size_t t = 0; t < mesh.triangle_slots(); ++t) {
       if (!mesh.TriangleAlive(t)) continue;
       const Triangle& tri = mesh.triangle(t);
-      if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
-      for (int e = 0; e < 3; ++e) {
-        all.push_back({Key(tri[size_t(e)], tri[size_t((e + 1) % 3)]), {uint32_t(t), tri[size_t((e + 2) % 3)]}});
+      for (int c = 0; c < 3; ++c) {
+        bool repeated = false;
+        for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
+        if (!repeated) tris[fill[tri[size_t(c)]]++] = uint32_t(t);
       }
     }
-    std::sort(all.begin(), all.end());
-    for (size_t i = 0; i < all.size(); ++i) {
-      if (i == 0 || all[i].first != all[i - 1].first) {
-        index[all[i].first] = uint32_t(offsets.size());
-        offsets.push_back(uint32_t(entries.size()));
-      }
-      entries.push_back(all[i].second);
+  }
+  const uint32_t* begin(uint32_t v) const { return tris.data() + offsets[v]; }
+  const uint32_t* end(uint32_t v) const { return tris.data() + offsets[v + 1]; }
+  uint32_t size(uint32_t v) const { return offsets[v + 1] - offsets[v]; }
+};
+
+// Edges of the alive triangles with three distinct corners: for each edge, the corners
+// opposite it, and the smallest triangle among those whose opposite corner is decoded (the
+// parallelogram partner of spec A.7.1, kept as vertices are decoded). Each triangle corner
+// knows the edge opposite it, so no lookup by vertex pair is needed.
+struct EdgeTable {
+  std::vector<uint32_t> corner_edge;  // 3 per triangle slot: edge opposite the corner
+  std::vector<uint32_t> offsets;      // CSR over edges into opposite
+  std::vector<uint32_t> opposite;     // opposite corner vertex of each triangle on the edge
+  std::vector<uint32_t> partner;      // smallest triangle with decoded opposite corner
+
+  explicit EdgeTable(const DecimationMesh& mesh) {
+    const uint32_t n = mesh.vertex_count();
+    const size_t slots = mesh.triangle_slots();
+    corner_edge.assign(3 * slots, kNoVertex);
+    // Half-edges bucketed by their smaller vertex (a counting sort), then each bucket sorted
+    // by the larger one: linear but for the small per-vertex sorts.
+    std::vector<uint32_t> start(size_t(n) + 1, 0);
+    auto alive3 = [&](size_t t) {
+      const Triangle& tri = mesh.triangle(t);
+      return mesh.TriangleAlive(t) && tri[0] != tri[1] && tri[1] != tri[2] && tri[0] != tri[2];
+    };
+    for (size_t t = 0; t < slots; ++t) {
+      if (!alive3(t)) continue;
+      const Triangle& tri = mesh.triangle(t);
+      for (int c = 0; c < 3; ++c) start[std::min(tri[size_t((c + 1) % 3)], tri[size_t((c + 2) % 3)]) + 1]++;
     }
-    offsets.push_back(uint32_t(entries.size()));
+    for (uint32_t v = 0; v < n; ++v) start[v + 1] += start[v];
+    struct HalfEdge {
+      uint32_t high, corner;  // larger vertex of the edge; 3 * triangle + opposite corner
+    };
+    std::vector<HalfEdge> half(start[n]);
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t t = 0; t < slots; ++t) {
+      if (!alive3(t)) continue;
+      const Triangle& tri = mesh.triangle(t);
+      for (int c = 0; c < 3; ++c) {
+        uint32_t a = tri[size_t((c + 1) % 3)], b = tri[size_t((c + 2) % 3)];
+        half[fill[std::min(a, b)]++] = HalfEdge{std::max(a, b), uint32_t(3 * t + size_t(c))};
+      }
+    }
+    opposite.reserve(half.size());
+    for (uint32_t v = 0; v < n; ++v) {
+      auto first = half.begin() + std::ptrdiff_t(start[v]), last = half.begin() + std::ptrdiff_t(start[v + 1]);
+      std::sort(first, last, [](const HalfEdge& x, const HalfEdge& y) {
+        return x.high != y.high ? x.high < y.high : x.corner < y.corner;
+      });
+      for (auto it = first; it != last; ++it) {
+        if (it == first || it->high != (it - 1)->high) offsets.push_back(uint32_t(opposite.size()));
+        corner_edge[it->corner] = uint32_t(offsets.size() - 1);
+        opposite.push_back(mesh.triangle(it->corner / 3)[it->corner % 3]);
+      }
+    }
+    offsets.push_back(uint32_t(opposite.size()));
     partner.assign(offsets.size() - 1, kNoVertex);
   }
-  uint32_t Find(uint32_t a, uint32_t b) const {
-    auto it = index.find(Key(a, b));
-    return it == index.end() ? kNoVertex : it->second;
-  }
+  // The edge opposite corner c of triangle t (kNoVertex for a degenerate triangle).
+  uint32_t Opposite(uint32_t t, int c) const { return corner_edge[3 * size_t(t) + size_t(c)]; }
 };
 
 // The parallelogram configurations that can predict undecoded vertex x now: for each alive
@@ -259,22 +335,21 @@ struct Gate {
   uint32_t triangles = 0;
 };
 
-Gate Evaluate(const DecimationMesh& mesh, const EdgeTable& edges, const std::vector<uint8_t>& decoded, uint32_t x,
-              std::vector<uint32_t>* refs, uint32_t* fallback_a, uint32_t* fallback_b) {
+Gate Evaluate(const DecimationMesh& mesh, const Fans& fans, const EdgeTable& edges, const std::vector<uint8_t>& decoded,
+              uint32_t x, std::vector<uint32_t>* refs, uint32_t* fallback_a, uint32_t* fallback_b) {
   Gate g;
-  std::vector<uint32_t> fan = mesh.Incident(x);
-  std::sort(fan.begin(), fan.end());
-  for (uint32_t t : fan) {
+  for (const uint32_t* it = fans.begin(x); it != fans.end(x); ++it) {
+    const uint32_t t = *it;
     const Triangle& tri = mesh.triangle(t);
     int at = tri[0] == x ? 0 : (tri[1] == x ? 1 : 2);
-    uint32_t a = tri[(at + 1) % 3], b = tri[(at + 2) % 3];
+    uint32_t a = tri[size_t((at + 1) % 3)], b = tri[size_t((at + 2) % 3)];
     if (a == x || b == x || a == b || !decoded[a] || !decoded[b]) continue;
     if (g.triangles == 0 && fallback_a) {
       *fallback_a = a;
       *fallback_b = b;
     }
     g.triangles++;
-    const uint32_t e = edges.Find(a, b);
+    const uint32_t e = edges.Opposite(t, at);
     const uint32_t partner = e == kNoVertex ? kNoVertex : edges.partner[e];
     if (partner == kNoVertex) continue;
     const Triangle& ot = mesh.triangle(partner);
@@ -294,32 +369,44 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
   const uint32_t n = mesh.vertex_count();
   std::vector<uint8_t> decoded(n, 0);
   std::vector<Gate> gates(n);
+  const Fans fans(mesh);
   EdgeTable edges(mesh);
   CoarseOrder order;
   uint32_t previous_root = kNoVertex;
-  // Candidates by (most parallelograms, most decoded triangles, lowest index).
+  // Candidates by (most parallelograms, most decoded triangles, lowest index): a min-heap of
+  // keys with lazy deletion. An entry is current when its vertex is undecoded, still a
+  // candidate and its gate equals the key; the smallest current key is the one a sorted set
+  // would give, so the order is that of spec A.7.1 exactly.
   using Key = std::tuple<int64_t, int64_t, uint32_t>;
-  std::set<Key> candidates;
+  std::priority_queue<Key, std::vector<Key>, std::greater<Key>> candidates;
   std::vector<uint8_t> in_set(n, 0);
   std::vector<uint32_t> touched, far;
+  auto key_of = [&](uint32_t x) { return Key{-int64_t(gates[x].parallelograms), -int64_t(gates[x].triangles), x}; };
+  auto current = [&](const Key& k) {
+    const uint32_t x = std::get<2>(k);
+    return !decoded[x] && in_set[x] && key_of(x) == k;
+  };
 
   auto refresh = [&](uint32_t x, bool next_to_decoded) {
     if (decoded[x]) return;
-    if (mesh.Incident(x).size() > kMaxGateFan) {
+    if (fans.size(x) > kMaxGateFan) {
       // A hub (spec A.7.1): its gate is not recounted on every neighbour's decoding, which
       // would cost O(D^2); once a neighbour is decoded it waits, at the lowest priority,
       // until nothing else is left.
       if (!in_set[x] && next_to_decoded) {
         gates[x] = Gate{0, 0};
         in_set[x] = 1;
-        candidates.insert(Key{0, 0, x});
+        candidates.push(key_of(x));
       }
       return;
     }
-    if (in_set[x]) candidates.erase(Key{-int64_t(gates[x].parallelograms), -int64_t(gates[x].triangles), x});
-    gates[x] = Evaluate(mesh, edges, decoded, x, nullptr, nullptr, nullptr);
+    const Gate old = gates[x];
+    gates[x] = Evaluate(mesh, fans, edges, decoded, x, nullptr, nullptr, nullptr);
+    const bool was = in_set[x] != 0;
     in_set[x] = gates[x].triangles > 0;
-    if (in_set[x]) candidates.insert(Key{-int64_t(gates[x].parallelograms), -int64_t(gates[x].triangles), x});
+    if (in_set[x] && (!was || old.parallelograms != gates[x].parallelograms || old.triangles != gates[x].triangles)) {
+      candidates.push(key_of(x));
+    }
   };
   // Decoding u changes the gates of its neighbours (u as a or b: their gate triangles), and,
   // when an edge opposite u gets its first partner, of the vertices opposite that edge (u as
@@ -333,21 +420,19 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
     }
     order.steps.push_back(s);
     decoded[u] = 1;
-    if (in_set[u]) {
-      candidates.erase(Key{-int64_t(gates[u].parallelograms), -int64_t(gates[u].triangles), u});
-      in_set[u] = 0;
-    }
+    in_set[u] = 0;
     touched.clear();
     far.clear();
-    for (uint32_t t : mesh.Incident(u)) {
+    for (const uint32_t* it = fans.begin(u); it != fans.end(u); ++it) {
+      const uint32_t t = *it;
       const Triangle& tri = mesh.triangle(t);
       for (uint32_t v : tri) touched.push_back(v);
       if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
       int at = tri[0] == u ? 0 : (tri[1] == u ? 1 : 2);
-      const uint32_t e = edges.Find(tri[size_t((at + 1) % 3)], tri[size_t((at + 2) % 3)]);
+      const uint32_t e = edges.Opposite(t, at);
       if (e == kNoVertex) continue;
       if (edges.partner[e] == kNoVertex) {
-        for (uint32_t i = edges.offsets[e]; i < edges.offsets[e + 1]; ++i) far.push_back(edges.entries[i].second);
+        for (uint32_t i = edges.offsets[e]; i < edges.offsets[e + 1]; ++i) far.push_back(edges.opposite[i]);
       }
       if (t < edges.partner[e]) edges.partner[e] = t;
     }
@@ -358,17 +443,20 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
     far.erase(std::unique(far.begin(), far.end()), far.end());
     for (uint32_t v : far) refresh(v, false);
   };
+  auto next_candidate = [&]() -> uint32_t {
+    while (!candidates.empty() && !current(candidates.top())) candidates.pop();
+    return candidates.empty() ? kNoVertex : std::get<2>(candidates.top());
+  };
 
   std::vector<uint32_t> refs;
   for (uint32_t root = 0; root < n; ++root) {
     if (!mesh.VertexAlive(root) || decoded[root]) continue;
-    const auto& fan = mesh.Incident(root);
-    if (fan.empty()) {
+    if (fans.size(root) == 0) {
       decode(root, CoarsePredictor::kFirst, {previous_root});
       previous_root = root;
       continue;
     }
-    uint32_t t0 = *std::min_element(fan.begin(), fan.end());
+    uint32_t t0 = *fans.begin(root);  // the lowest alive triangle of the root
     Triangle tri = mesh.triangle(t0);
     while (tri[0] != root) std::rotate(tri.begin(), tri.begin() + 1, tri.end());
     // The root triangle: its undecoded vertices in order, each from those before it.
@@ -389,17 +477,16 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
       }
       known[known_count++] = u;
     }
-    while (!candidates.empty()) {
-      uint32_t x = std::get<2>(*candidates.begin());
+    for (uint32_t x = next_candidate(); x != kNoVertex; x = next_candidate()) {
       refs.clear();
       uint32_t fa = kNoVertex, fb = kNoVertex;
-      Gate g = Evaluate(mesh, edges, decoded, x, &refs, &fa, &fb);
+      Gate g = Evaluate(mesh, fans, edges, decoded, x, &refs, &fa, &fb);
       if (g.triangles == 0) {
         // Only a hub gets here: no triangle with two decoded corners. Its lowest decoded
         // neighbour predicts it, or, with none, the previous component's first vertex.
         uint32_t nearest = kNoVertex;
-        for (uint32_t t : mesh.Incident(x)) {
-          for (uint32_t u : mesh.triangle(t)) {
+        for (const uint32_t* it = fans.begin(x); it != fans.end(x); ++it) {
+          for (uint32_t u : mesh.triangle(*it)) {
             if (u != x && decoded[u] && u < nearest) nearest = u;
           }
         }

@@ -59,9 +59,12 @@ class DecimationMesh {
   std::vector<std::vector<uint32_t>> incident_;  // alive triangles per vertex, any order
   std::vector<std::array<uint32_t, 3>> slot_;     // per triangle corner: its index in incident_
   std::vector<uint8_t> alive_vertex_;
-  std::vector<uint32_t> degree_;
+  // Decimation state, built by EnsureDecimationState on the first decimation query.
+  void EnsureDecimationState() const;
+  mutable bool decimation_ready_ = false;
+  mutable std::vector<uint32_t> degree_;
   // Triangles per undirected edge: HasEdge between two hubs in O(1).
-  std::unordered_map<uint64_t, uint32_t> edges_;
+  mutable std::unordered_map<uint64_t, uint32_t> edges_;
   static uint64_t EdgeKey(uint32_t a, uint32_t b) {
     return a < b ? (uint64_t(a) << 32) | b : (uint64_t(b) << 32) | a;
   }
