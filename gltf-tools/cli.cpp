@@ -235,7 +235,9 @@ const char* kPackHelp =
     "  --max-error D      smallest stream with max vertex error <= D * bounding-box diagonal\n"
     "  --basis K --step Q fixed basis size and coefficient quantization step (Q = 0: automatic)\n"
     "  --levels N         at most N decimation levels (0: none; default: encoder's choice)\n"
-    "  --required         write extensionsRequired and no fallback data (smallest file)\n"
+    "  --required         write extensionsRequired and no fallback data (smallest file); the\n"
+    "                     triangles then go into the stream and the vertices are reordered\n"
+    "  --keep-vertex-order  with --required: keep the input's vertex order and plain indices\n"
     "  --json             print the result as JSON on stdout\n"
     "  --quiet            no progress on stderr\n";
 
@@ -245,7 +247,7 @@ int CmdPack(int argc, char** argv) {
   if (!ParseArgs(argc, argv, 2,
                  {{"--out", true}, {"--frames", true}, {"--fps", true}, {"--target-kg", true},
                   {"--max-error", true}, {"--basis", true}, {"--step", true}, {"--levels", true},
-                  {"--required", false}, {"--json", false}, {"--quiet", false}, {"--help", false}},
+                  {"--required", false}, {"--keep-vertex-order", false}, {"--json", false}, {"--quiet", false}, {"--help", false}},
                  &a, &err))
     return Usage("pack", err);
   if (a.has("--help")) {
@@ -258,6 +260,7 @@ int CmdPack(int argc, char** argv) {
   if (!IsGltfPath(out)) return Usage("pack", "-o must end in .glb or .gltf: " + out);
   PackOptions po;
   po.required = a.has("--required");
+  po.keep_vertex_order = a.has("--keep-vertex-order");
   po.progress = !a.has("--quiet");
   int modes = a.has("--target-kg") + a.has("--max-error") + (a.has("--basis") || a.has("--step"));
   if (modes > 1) return Usage("pack", "--target-kg, --max-error and --basis/--step exclude each other");
@@ -461,7 +464,8 @@ const char* kInfoHelp =
     "\n"
     "Lists the meshes compressed with EXT_morph_pca_compression: frames, basis size, levels,\n"
     "quantization step, the encoder's measured error, and the bytes of every part (JSON,\n"
-    "header, basis, grouping, coarse, each level, vertex maps, indices, fallback, the rest)\n"
+    "header, connectivity, basis, grouping, coarse, each level, vertex maps, indices, fallback,\n"
+    "the rest)\n"
     "with bits per frame per vertex (bpfv = 8 * bytes / (frames * codec vertices)).\n"
     "It decodes every stream, so it also checks the file against spec/README.md's rules.\n";
 
@@ -550,6 +554,7 @@ int CmdInfo(int argc, char** argv) {
       stream += b;
     };
     part("header", e.header);
+    part("connectivity", e.connectivity);  // 0 bytes when the triangles are plain indices
     part("basis", e.basis);
     part("grouping", e.grouping);
     part("coarse", e.coarse);
@@ -611,7 +616,7 @@ int CmdInfo(int argc, char** argv) {
     auto line = [&](const std::string& name, size_t n) {
       std::printf("  %-14s %10zu bytes %8.4f bpfv\n", name.c_str(), n, Bpfv(n, fv));
     };
-    for (const char* k : {"header", "basis", "grouping", "coarse"}) line(k, b[k].get<size_t>());
+    for (const char* k : {"header", "connectivity", "basis", "grouping", "coarse"}) line(k, b[k].get<size_t>());
     size_t n = b["levels"].size();
     for (size_t i = 0; i < n; ++i) line("level " + std::to_string(n - i), b["levels"][i].get<size_t>());
     line("stream", b["stream"].get<size_t>());
@@ -640,6 +645,8 @@ const char* kEvalHelp =
     "  --frames A:B   compare only frames A to B (exclusive) of each side (a side that has\n"
     "                 exactly B - A frames, such as a file packed with --frames A:B, is taken whole)\n"
     "  --surface      also compute the RMS surface distance (slow)\n"
+    "A candidate packed with --required has its vertices in the stream's order; eval lines them\n"
+    "up with the reference when the reference's triangles give that order (spec A.15).\n"
     "  --json         print the report as JSON\n";
 
 int CmdEval(int argc, char** argv) {
@@ -685,6 +692,22 @@ int CmdEval(int argc, char** argv) {
   json j;
   json ms = json::array();
   for (size_t i = 0; i < ref.size(); ++i) {
+    // A file packed with --required has the vertices in the stream's order (spec A.15). When
+    // the triangles differ as given but agree under that order, compare in that order.
+    bool reordered = false;
+    if (ref[i].mesh.triangles != cand[i].mesh.triangles && ref[i].mesh.vertex_count == cand[i].mesh.vertex_count) {
+      std::vector<uint32_t> order, tris;
+      if (morphpack::StreamVertexOrder(ref[i].mesh, &order, &tris).ok() && tris == cand[i].mesh.triangles) {
+        morphpack::DynamicMesh back = cand[i].mesh;
+        const uint32_t V = back.vertex_count;
+        for (uint32_t f = 0; f < back.frame_count; ++f)
+          for (uint32_t v = 0; v < V; ++v)
+            for (int c = 0; c < 3; ++c) back.frame(f)[3 * size_t(v) + size_t(c)] = cand[i].mesh.frame(f)[3 * size_t(order[v]) + size_t(c)];
+        back.triangles = ref[i].mesh.triangles;
+        cand[i].mesh = std::move(back);
+        reordered = true;
+      }
+    }
     morphpack::ErrorReport r;
     s = morphpack::CompareSequences(ref[i].mesh, cand[i].mesh, &r, a.has("--surface"));
     if (!s.ok()) return Fail("eval", s.Wrap(ref[i].name + " vs " + cand[i].name));
@@ -698,12 +721,14 @@ int CmdEval(int argc, char** argv) {
     mj["maxErrorAbs"] = r.max_error_abs;
     if (r.rms_surface >= 0) mj["rmsSurface"] = r.rms_surface;
     mj["bboxDiagonal"] = r.bbox_diagonal;
+    mj["vertexOrder"] = reordered ? "stream" : "same";
     ms.push_back(mj);
     if (!a.has("--json")) {
       std::printf("%s vs %s: %u vertices, %u frames: KG %.4f, max error %.4g (%.3g of the diagonal %.4g)",
                   ref[i].name.c_str(), cand[i].name.c_str(), ref[i].mesh.vertex_count,
                   ref[i].mesh.frame_count, r.kg_error, r.max_error_abs, r.max_error, r.bbox_diagonal);
       if (r.rms_surface >= 0) std::printf(", RMS surface distance %.4g", r.rms_surface);
+      if (reordered) std::printf(" (candidate vertices in the stream's order, matched through the triangles)");
       std::printf("\n");
     }
   }

@@ -7,7 +7,9 @@
 namespace mpgltf {
 
 std::vector<int> MeshExtension::section_views() const {
-  std::vector<int> v = {header, basis, grouping, coarse};
+  std::vector<int> v = {header};
+  if (connectivity >= 0) v.push_back(connectivity);
+  v.insert(v.end(), {basis, grouping, coarse});
   v.insert(v.end(), levels.begin(), levels.end());
   return v;
 }
@@ -20,6 +22,7 @@ std::vector<int*> MeshExtension::accessor_refs() {
 
 std::vector<int*> MeshExtension::view_refs() {
   std::vector<int*> r = {&header, &basis, &grouping, &coarse};
+  if (connectivity >= 0) r.push_back(&connectivity);
   for (int& l : levels) r.push_back(&l);
   return r;
 }
@@ -32,8 +35,12 @@ nlohmann::ordered_json ToJson(const MeshExtension& e) {
   o["frameCount"] = e.frame_count;
   o["basisCount"] = e.basis_count;
   o["levelCount"] = e.level_count;
-  o["sections"] = {{"header", e.header}, {"basis", e.basis}, {"grouping", e.grouping},
-                   {"coarse", e.coarse}, {"levels", e.levels}};
+  o["sections"] = {{"header", e.header}};
+  if (e.connectivity >= 0) o["sections"]["connectivity"] = e.connectivity;
+  o["sections"]["basis"] = e.basis;
+  o["sections"]["grouping"] = e.grouping;
+  o["sections"]["coarse"] = e.coarse;
+  o["sections"]["levels"] = e.levels;
   o["primitives"] = nlohmann::ordered_json::array();
   for (int m : e.vertex_maps) {
     nlohmann::ordered_json p = nlohmann::ordered_json::object();
@@ -138,6 +145,7 @@ Status ParseExtension(const Document& doc, int mesh_index, MeshExtension* e) {
   p.Index(s, "basis", nv, &e->basis, "SECTION_VIEW_INVALID", ".sections");
   p.Index(s, "grouping", nv, &e->grouping, "SECTION_VIEW_INVALID", ".sections");
   p.Index(s, "coarse", nv, &e->coarse, "SECTION_VIEW_INVALID", ".sections");
+  if (s.contains("connectivity")) p.Index(s, "connectivity", nv, &e->connectivity, "SECTION_VIEW_INVALID", ".sections");
   if (!s.contains("levels") || !s["levels"].is_array()) {
     p.Fail("EXT_PROPERTY_INVALID", ".sections.levels: missing or not an array");
     return p.status;

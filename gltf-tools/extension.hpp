@@ -25,6 +25,7 @@ struct MeshExtension {
   uint32_t level_count = 0;   // n
   // Buffer views of the stream sections, coarse to fine: levels[0] is level n.
   int header = -1, basis = -1, grouping = -1, coarse = -1;
+  int connectivity = -1;  // optional CONNECTIVITY section (spec 3.2, A.15); -1 if absent
   std::vector<int> levels;
   std::vector<int> vertex_maps;  // per primitive: accessor, or -1 for the identity map
   std::vector<ExtClip> clips;
@@ -32,7 +33,8 @@ struct MeshExtension {
   double kg_error = -1.0;   // encoder-measured, -1 if absent
   double max_error = -1.0;  // encoder-measured, relative to bbox diagonal, -1 if absent
 
-  // All section views in stream order (header, basis, grouping, coarse, level n .. 1).
+  // All section views in stream order (header, [connectivity], basis, grouping, coarse,
+  // level n .. 1).
   std::vector<int> section_views() const;
   // Pointers to every accessor / buffer view index, for CompactBuffers.
   std::vector<int*> accessor_refs();

@@ -103,30 +103,81 @@ Status LoadDocument(const std::string& path, Document* doc) {
   }
   doc->model = tinygltf::Model();
   doc->path = path;
+  std::string bytes;
+  {
+    std::ifstream f(path, std::ios::binary);
+    bytes.assign((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  }
+  // The JSON text: the whole .gltf, or the first chunk of a .glb (tinygltf checks its framing).
+  std::string text = bytes;
+  if (binary && bytes.size() >= 20) {
+    uint32_t len = 0;
+    std::memcpy(&len, bytes.data() + 12, 4);
+    text = bytes.substr(20, std::min<size_t>(len, bytes.size() - 20));
+  }
+  doc->json = nlohmann::ordered_json::parse(text, nullptr, false);
+  // tinygltf rejects a primitive whose indices accessor has no bufferView, which core glTF
+  // allows ("extensions MAY override zeros") and which spec 3.2 uses for the stream's
+  // triangles (KHR_draco_mesh_compression does the same). Such primitives are parsed without
+  // their indices, which are put back afterwards.
+  std::vector<std::pair<std::pair<size_t, size_t>, int>> dataless_indices;
+  std::string patched;
+  if (doc->json.is_object() && doc->json.contains("meshes") && doc->json["meshes"].is_array() &&
+      doc->json.contains("accessors") && doc->json["accessors"].is_array()) {
+    nlohmann::ordered_json j = doc->json;
+    const auto& acc = j["accessors"];
+    for (size_t mi = 0; mi < j["meshes"].size(); ++mi) {
+      auto& mesh = j["meshes"][mi];
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+      for (size_t pi = 0; pi < mesh["primitives"].size(); ++pi) {
+        auto& prim = mesh["primitives"][pi];
+        if (!prim.is_object() || !prim.contains("indices") || !prim["indices"].is_number_unsigned()) continue;
+        const uint64_t ai = prim["indices"].get<uint64_t>();
+        if (ai >= acc.size() || !acc[ai].is_object() || acc[ai].contains("bufferView")) continue;
+        dataless_indices.push_back({{mi, pi}, int(ai)});
+        prim.erase("indices");
+      }
+    }
+    if (!dataless_indices.empty()) {
+      std::string js = j.dump();
+      if (binary && bytes.size() >= 20) {
+        uint32_t len = 0;
+        std::memcpy(&len, bytes.data() + 12, 4);
+        const size_t rest_at = 20 + std::min<size_t>(len, bytes.size() - 20);
+        while (js.size() % 4) js.push_back(' ');
+        const uint32_t json_len = uint32_t(js.size());
+        const uint32_t total = uint32_t(12 + 8 + js.size() + (bytes.size() - rest_at));
+        patched.assign(bytes.data(), 8);
+        patched.append(reinterpret_cast<const char*>(&total), 4);
+        patched.append(reinterpret_cast<const char*>(&json_len), 4);
+        patched.append(bytes.data() + 16, 4);  // chunk type JSON
+        patched += js;
+        patched.append(bytes.data() + rest_at, bytes.size() - rest_at);
+      } else {
+        patched = js;
+      }
+    }
+  }
+  const size_t slash = path.find_last_of('/');
+  const std::string base_dir = slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+  const std::string& input = patched.empty() ? bytes : patched;
   if (binary)
-    ok = loader.LoadBinaryFromFile(&doc->model, &err, &warn, path);
+    ok = loader.LoadBinaryFromMemory(&doc->model, &err, &warn, reinterpret_cast<const unsigned char*>(input.data()),
+                                     unsigned(input.size()), base_dir);
   else
-    ok = loader.LoadASCIIFromFile(&doc->model, &err, &warn, path);
+    ok = loader.LoadASCIIFromString(&doc->model, &err, &warn, input.data(), unsigned(input.size()), base_dir);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     std::replace(err.begin(), err.end(), '\n', ';');
     return Err(StatusCode::kParseError, path + ": " + (err.empty() ? "cannot parse glTF" : err));
   }
-  if (!warn.empty()) doc->warnings.push_back(path + ": " + warn);
-  {
-    // The JSON text: the whole .gltf, or the first chunk of a .glb (tinygltf checked its size).
-    std::ifstream f(path, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    std::string text = bytes;
-    if (binary && bytes.size() >= 20) {
-      uint32_t len = 0;
-      std::memcpy(&len, bytes.data() + 12, 4);
-      text = bytes.substr(20, std::min<size_t>(len, bytes.size() - 20));
-    }
-    doc->json = nlohmann::ordered_json::parse(text, nullptr, false);
-    if (doc->json.is_discarded() || !doc->json.is_object())
-      return Err(StatusCode::kParseError, path + ": the JSON does not parse");
+  for (const auto& d : dataless_indices) {
+    if (d.first.first < doc->model.meshes.size() && d.first.second < doc->model.meshes[d.first.first].primitives.size())
+      doc->model.meshes[d.first.first].primitives[d.first.second].indices = d.second;
   }
+  if (!warn.empty()) doc->warnings.push_back(path + ": " + warn);
+  if (doc->json.is_discarded() || !doc->json.is_object())
+    return Err(StatusCode::kParseError, path + ": the JSON does not parse");
   for (const std::string& ext : doc->model.extensionsUsed)
     for (const char* bad : kUnsupportedInputExtensions)
       if (ext == bad)
@@ -406,6 +457,42 @@ int AddIndexAccessor(tinygltf::Model* m, const std::vector<uint32_t>& values, ui
     a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
     a.bufferView = AddBufferView(m, values.data(), values.size() * 4, target);
   }
+  m->accessors.push_back(std::move(a));
+  return int(m->accessors.size()) - 1;
+}
+
+int AddIndexAccessorWithoutData(tinygltf::Model* m, size_t count, uint32_t max_value) {
+  tinygltf::Accessor a;
+  a.type = TINYGLTF_TYPE_SCALAR;
+  a.count = count;
+  a.componentType = max_value < 65536 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  m->accessors.push_back(std::move(a));
+  return int(m->accessors.size()) - 1;
+}
+
+int PermutedAccessor(tinygltf::Model* m, int accessor, const std::vector<uint32_t>& new_from_old) {
+  if (accessor < 0 || accessor >= int(m->accessors.size())) return -1;
+  const tinygltf::Accessor src = m->accessors[size_t(accessor)];
+  if (src.sparse.isSparse || src.bufferView < 0 || src.bufferView >= int(m->bufferViews.size())) return -1;
+  if (new_from_old.size() != src.count) return -1;
+  const size_t elem = size_t(ComponentSize(src.componentType)) * size_t(ComponentCount(src.type));
+  if (elem == 0) return -1;
+  const tinygltf::BufferView& bv = m->bufferViews[size_t(src.bufferView)];
+  if (bv.buffer < 0 || bv.buffer >= int(m->buffers.size())) return -1;
+  const size_t stride = bv.byteStride ? bv.byteStride : elem;
+  const std::vector<unsigned char>& data = m->buffers[size_t(bv.buffer)].data;
+  const size_t begin = bv.byteOffset + src.byteOffset;
+  if (src.count > 0 && (begin + (src.count - 1) * stride + elem > data.size() ||
+                        src.byteOffset + (src.count - 1) * stride + elem > bv.byteLength))
+    return -1;
+  std::vector<unsigned char> out(src.count * elem);
+  for (size_t i = 0; i < src.count; ++i) {
+    if (new_from_old[i] >= src.count) return -1;
+    std::memcpy(out.data() + size_t(new_from_old[i]) * elem, data.data() + begin + i * stride, elem);
+  }
+  tinygltf::Accessor a = src;
+  a.byteOffset = 0;
+  a.bufferView = AddBufferView(m, out.data(), out.size(), bv.target);
   m->accessors.push_back(std::move(a));
   return int(m->accessors.size()) - 1;
 }

@@ -76,6 +76,13 @@ int AddFloatAccessor(tinygltf::Model* model, const float* data, size_t count, in
                      const float* minmax_source = nullptr, int target = 0);
 int AddIndexAccessor(tinygltf::Model* model, const std::vector<uint32_t>& values,
                      uint32_t max_value, int target);
+// An index accessor of `count` elements with no buffer view: its values come from an
+// extension (the CONNECTIVITY section, spec 3.2).
+int AddIndexAccessorWithoutData(tinygltf::Model* model, size_t count, uint32_t max_value);
+// A copy of accessor `accessor` with element i moved to new_from_old[i] (a permutation of
+// its count), in a new tightly packed buffer view. Fails (returns -1) for a sparse accessor
+// or one without a buffer view.
+int PermutedAccessor(tinygltf::Model* model, int accessor, const std::vector<uint32_t>& new_from_old);
 
 // Removes accessors and buffer views nothing refers to and merges all buffers into buffer 0
 // (4-byte aligned views). `extra_views` / `extra_accessors` hold references from extension

@@ -93,7 +93,26 @@ Status DecodeMeshExtension(const Document& doc, int mesh_index, const MeshExtens
     }
     offset += n;
     std::vector<uint32_t> t;
-    if (p.indices >= 0) {
+    if (e.connectivity >= 0) {
+      // Spec 3.2: the stream carries the triangles; the one primitive's indices accessor has
+      // no data of its own and takes them from the CONNECTIVITY section.
+      if (mesh.primitives.size() != 1 || e.vertex_maps[pi] >= 0 || p.indices < 0 ||
+          p.indices >= int(m.accessors.size()))
+        return fail("CONNECTIVITY_LAYOUT_INVALID",
+                    pw + ": sections.connectivity needs a mesh of one primitive with indices and no vertexMap");
+      const tinygltf::Accessor& ia = m.accessors[size_t(p.indices)];
+      if (ia.bufferView >= 0 || ia.sparse.isSparse || ia.type != TINYGLTF_TYPE_SCALAR ||
+          ia.count != 3 * size_t(info.triangle_count) ||
+          (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+           ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) ||
+          (ia.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && V > 65536))
+        return fail("CONNECTIVITY_LAYOUT_INVALID",
+                    pw + ".indices: with sections.connectivity it must be an unsigned SCALAR accessor without "
+                         "bufferView or sparse, count 3T = " + std::to_string(3 * size_t(info.triangle_count)));
+      if (n != V)
+        return fail("CONNECTIVITY_LAYOUT_INVALID", pw + ": POSITION count " + std::to_string(n) +
+                                                       " differs from vertexCount " + std::to_string(V));
+    } else if (p.indices >= 0) {
       s = ReadIndices(m, p.indices, uint32_t(n), where + pw + ".indices", &t);
       if (!s.ok()) return s;
     } else {
@@ -123,8 +142,12 @@ Status DecodeMeshExtension(const Document& doc, int mesh_index, const MeshExtens
     }
   }
   uint32_t dropped = 0;
-  out->triangles = WeldedTriangles(tris, out->vertex_maps, &dropped);
-  if (out->triangles.size() / 3 != info.triangle_count)
+  if (e.connectivity < 0) out->triangles = WeldedTriangles(tris, out->vertex_maps, &dropped);
+  if ((e.connectivity >= 0) != (info.has_connectivity != 0))
+    return fail("CONNECTIVITY_MISMATCH", std::string(": the HEADER ") +
+                                             (info.has_connectivity ? "flags a CONNECTIVITY section, sections.connectivity is absent"
+                                                                    : "has no connectivity flag, sections.connectivity is present"));
+  if (e.connectivity < 0 && out->triangles.size() / 3 != info.triangle_count)
     return fail("TRIANGLE_COUNT_MISMATCH",
                 ": the primitives give " + std::to_string(out->triangles.size() / 3) +
                     " welded triangles, the header says " + std::to_string(info.triangle_count));
@@ -161,11 +184,13 @@ Status DecodeMeshExtension(const Document& doc, int mesh_index, const MeshExtens
   }
   // The stream (STREAM_INVALID).
   mpk_decoder* raw = nullptr;
-  r = mpk_decoder_create(hbytes, hsize, out->triangles.data(), out->triangles.size(), &raw);
+  const bool conn = e.connectivity >= 0;
+  r = mpk_decoder_create(hbytes, hsize, conn ? nullptr : out->triangles.data(), conn ? 0 : out->triangles.size(), &raw);
   std::unique_ptr<mpk_decoder, DecoderDeleter> dec(raw);
   if (r != MPK_OK) return fail("STREAM_INVALID", ".sections.header: " + MpkError(r, raw));
-  std::vector<std::pair<std::string, int>> order = {
-      {"basis", e.basis}, {"grouping", e.grouping}, {"coarse", e.coarse}};
+  std::vector<std::pair<std::string, int>> order;
+  if (conn) order.push_back({"connectivity", e.connectivity});
+  order.insert(order.end(), {{"basis", e.basis}, {"grouping", e.grouping}, {"coarse", e.coarse}});
   size_t level_limit = levels < 0 ? e.levels.size() : std::min<size_t>(size_t(levels), e.levels.size());
   for (size_t i = 0; i < level_limit; ++i)
     order.push_back({"levels[" + std::to_string(i) + "]", e.levels[i]});
@@ -174,6 +199,13 @@ Status DecodeMeshExtension(const Document& doc, int mesh_index, const MeshExtens
     const unsigned char* bytes = ViewBytes(m, sec.second, &size);
     r = mpk_decoder_add_section(dec.get(), bytes, size);
     if (r != MPK_OK) return fail("STREAM_INVALID", ".sections." + sec.first + ": " + MpkError(r, dec.get()));
+    if (sec.first == "connectivity") {
+      size_t count = 0;
+      mpk_decoder_get_indices(dec.get(), nullptr, 0, &count);
+      out->triangles.resize(3 * count);
+      r = mpk_decoder_get_indices(dec.get(), out->triangles.data(), count, &count);
+      if (r != MPK_OK) return fail("STREAM_INVALID", ".sections.connectivity: " + MpkError(r, dec.get()));
+    }
   }
   out->levels_decoded = uint32_t(level_limit);
   out->mean.resize(size_t(3) * F);
@@ -228,6 +260,13 @@ void ApplyDecoded(tinygltf::Model* m, int mesh_index, const MeshExtension& e, co
     for (size_t i = 0; i < n; ++i)
       for (int a = 0; a < 3; ++a) base[i * 3 + a] = frame0[size_t(map[i]) * 3 + a];
     tinygltf::Primitive& p = mesh.primitives[pi];
+    if (e.connectivity >= 0) {
+      // The triangles are the stream's (spec 3.2): data for the fallback or unpacked form,
+      // an accessor without bufferView in the required form.
+      const uint32_t max_index = d.info.vertex_count ? d.info.vertex_count - 1 : 0;
+      p.indices = with_data ? AddIndexAccessor(m, d.triangles, max_index, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER)
+                            : AddIndexAccessorWithoutData(m, d.triangles.size(), max_index);
+    }
     p.attributes["POSITION"] =
         AddFloatAccessor(m, with_data ? base.data() : nullptr, n, TINYGLTF_TYPE_VEC3, base.data(),
                          TINYGLTF_TARGET_ARRAY_BUFFER);

@@ -79,6 +79,20 @@ Status PackDocument(Document* doc, const PackOptions& options, PackReport* repor
         for (int a = 0; a < 3; ++a) dst[v * 3 + a] = frame[size_t(weld.representative[v]) * 3 + a];
     }
     morphpack::EncoderOptions eo = options.encoder;
+    // The triangles go into the stream (spec 3.2) when the form allows it: required (no
+    // fallback needs plain indices), one primitive, no welding, and every attribute of it
+    // plain enough to be reordered with the vertices.
+    tinygltf::Primitive& prim0 = m.meshes[size_t(am.mesh)].primitives[0];
+    bool in_stream = options.required && !options.keep_vertex_order && am.primitives.size() == 1 &&
+                     m.meshes[size_t(am.mesh)].primitives.size() == 1 && weld.vertex_count == am.gltf_vertex_count();
+    for (uint32_t i = 0; in_stream && i < weld.vertex_map[0].size(); ++i) in_stream = weld.vertex_map[0][i] == i;
+    for (const auto& kv : prim0.attributes) {
+      if (!in_stream || kv.first == "POSITION") continue;
+      const int ai = kv.second;
+      in_stream = ai >= 0 && ai < int(m.accessors.size()) && !m.accessors[size_t(ai)].sparse.isSparse &&
+                  m.accessors[size_t(ai)].bufferView >= 0 && m.accessors[size_t(ai)].count == dm.vertex_count;
+    }
+    eo.connectivity_in_stream = in_stream;
     // Each basis vector adds three target accessors (about 105 bytes of JSON each, with
     // min/max) and three target entries to every primitive: let the search see that cost.
     eo.container_bytes_per_basis = 330.0 * double(m.meshes[size_t(am.mesh)].primitives.size());
@@ -111,11 +125,24 @@ Status PackDocument(Document* doc, const PackOptions& options, PackReport* repor
         case morphpack::SectionKind::kGrouping: e.grouping = view; break;
         case morphpack::SectionKind::kCoarse: e.coarse = view; break;
         case morphpack::SectionKind::kLevel: e.levels.push_back(view); break;
+        case morphpack::SectionKind::kConnectivity: e.connectivity = view; break;
       }
     }
     if (e.header < 0 || e.basis < 0 || e.grouping < 0 || e.coarse < 0 ||
         e.levels.size() != e.level_count)
       return Err(StatusCode::kInternal, where + ": the encoder returned an incomplete section list");
+    if (in_stream) {
+      // The vertices now have the stream's order: the other attributes follow it (new
+      // accessors, so that one shared with another primitive is left as it was).
+      for (auto& kv : prim0.attributes) {
+        if (kv.first == "POSITION") continue;
+        const int moved = PermutedAccessor(&m, kv.second, result.vertex_order);
+        if (moved < 0)
+          return Err(StatusCode::kInternal, where + ".attributes." + kv.first + ": could not reorder its vertices");
+        kv.second = moved;
+      }
+      prim0.indices = AddIndexAccessorWithoutData(&m, result.triangles.size(), dm.vertex_count - 1);
+    }
     // Vertex maps; the concatenation map is not stored (spec: vertexMap omitted).
     uint32_t offset = 0;
     for (size_t pi = 0; pi < am.primitives.size(); ++pi) {

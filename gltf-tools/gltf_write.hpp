@@ -19,6 +19,9 @@ struct PackOptions {
   morphpack::EncoderOptions encoder;
   ReadOptions read;
   bool required = false;  // extensionsRequired and no fallback data
+  // Required form only: the stream carries the triangles (sections.connectivity) and the
+  // vertices take the connectivity coder's order, unless the vertex order must be kept.
+  bool keep_vertex_order = false;
   bool progress = true;   // progress on stderr
 };
 

@@ -2,6 +2,8 @@
 // sequences, error bounds, determinism, progressive decoding, and the shared data's target.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 
@@ -217,4 +219,102 @@ TEST(Codec, AHubVertexOfDegreeTwentyThousandRoundTrips) {
   EncodeResult r = MustEncode(mesh, o);
   DynamicMesh d = MustDecode(r, mesh);
   EXPECT_LT(KGError(mesh, d), 5.0);
+}
+
+// The triangle list in the stream (spec A.15): for every sample shape, with and without
+// levels, the decoder rebuilds the renumbered mesh exactly and the error equals that of the
+// same encode on the input order.
+TEST_P(ShapeRoundTrip, ConnectivityInTheStreamRoundTripsInTheStreamOrder) {
+  DynamicMesh mesh = MakeSampleSequence(GetParam().shape, 14, 16);
+  for (int levels : {0, 3}) {
+    EncoderOptions o;
+    o.rate_control = EncoderOptions::RateControl::kFixed;
+    o.basis_count = 6;
+    o.step = 0.003;
+    o.max_levels = levels;
+    o.connectivity_in_stream = true;
+    EncodeResult r = MustEncode(mesh, o);
+    ASSERT_GE(r.sections.size(), 5u);
+    EXPECT_EQ(r.sections[1].kind, SectionKind::kConnectivity);
+    EXPECT_EQ(r.stats.connectivity_bytes, r.sections[1].bytes.size());
+    ASSERT_EQ(r.vertex_order.size(), mesh.vertex_count);
+    // vertex_order is a permutation, and the triangles are the input's under it.
+    std::vector<uint8_t> seen(mesh.vertex_count, 0);
+    for (uint32_t v : r.vertex_order) {
+      ASSERT_LT(v, mesh.vertex_count);
+      EXPECT_EQ(seen[v]++, 0);
+    }
+    auto canonical = [](std::vector<uint32_t> t) {
+      std::vector<std::array<uint32_t, 3>> tris;
+      for (size_t i = 0; i + 2 < t.size(); i += 3) {
+        std::array<uint32_t, 3> x = {t[i], t[i + 1], t[i + 2]};
+        while (!(x[0] <= x[1] && x[0] <= x[2])) std::rotate(x.begin(), x.begin() + 1, x.end());
+        tris.push_back(x);
+      }
+      std::sort(tris.begin(), tris.end());
+      return tris;
+    };
+    std::vector<uint32_t> mapped;
+    for (uint32_t i : mesh.triangles) mapped.push_back(r.vertex_order[i]);
+    EXPECT_EQ(canonical(mapped), canonical(r.triangles)) << GetParam().name;
+    // The decoder takes no triangles and gives r.triangles; positions in the stream order.
+    DynamicMesh d;
+    Status st = DecodeSections(r.sections, {}, mesh.vertex_count, &d);
+    ASSERT_TRUE(st.ok()) << st.message;
+    EXPECT_EQ(d.triangles, r.triangles);
+    DynamicMesh back = d;
+    for (uint32_t f = 0; f < mesh.frame_count; ++f)
+      for (uint32_t v = 0; v < mesh.vertex_count; ++v)
+        for (int a = 0; a < 3; ++a) back.frame(f)[3 * v + a] = d.frame(f)[3 * r.vertex_order[v] + a];
+    back.triangles = mesh.triangles;
+    EXPECT_NEAR(KGError(mesh, back), r.stats.kg_error, 1e-4 + 1e-3 * r.stats.kg_error) << GetParam().name;
+    // StreamVertexOrder gives the same order without encoding.
+    std::vector<uint32_t> order, tris;
+    ASSERT_TRUE(StreamVertexOrder(mesh, &order, &tris).ok());
+    EXPECT_EQ(order, r.vertex_order);
+    EXPECT_EQ(tris, r.triangles);
+    // Container version 2 holds no triangle list and decodes to the same result.
+    auto bytes = PackContainer(mesh, r);
+    ASSERT_GE(bytes.size(), 8u);
+    EXPECT_EQ(bytes[4], 2);
+    DynamicMesh c;
+    st = DecodeContainer(bytes, &c);
+    ASSERT_TRUE(st.ok()) << st.message;
+    EXPECT_EQ(c.positions, d.positions);
+    EXPECT_EQ(c.triangles, d.triangles);
+  }
+}
+
+TEST(Codec, ConnectivityStreamRefusesCarrierTrianglesAndMisplacedSections) {
+  DynamicMesh mesh = MakeSampleSequence(SampleShape::kBlob, 10, 8);
+  EncoderOptions o;
+  o.target_kg = 0.5;
+  o.connectivity_in_stream = true;
+  EncodeResult r = MustEncode(mesh, o);
+  const auto& h = r.sections[0].bytes;
+  mpk_info info;
+  ASSERT_EQ(mpk_read_header(h.data(), h.size(), &info), MPK_OK);
+  EXPECT_EQ(info.has_connectivity, 1u);
+  EXPECT_EQ(info.version_minor, 1u);
+  mpk_decoder* d = nullptr;
+  // Triangles from the carrier as well: refused (two sources of truth).
+  EXPECT_EQ(mpk_decoder_create(h.data(), h.size(), mesh.triangles.data(), mesh.triangles.size(), &d), MPK_ERROR_ARGUMENT);
+  EXPECT_EQ(d, nullptr);
+  ASSERT_EQ(mpk_decoder_create(h.data(), h.size(), nullptr, 0, &d), MPK_OK);
+  // BASIS where CONNECTIVITY is due: an order error, and the decoder stays usable.
+  EXPECT_EQ(mpk_decoder_add_section(d, r.sections[2].bytes.data(), r.sections[2].bytes.size()), MPK_ERROR_ORDER);
+  size_t count = 0;
+  EXPECT_EQ(mpk_decoder_get_indices(d, nullptr, 0, &count), MPK_ERROR_ORDER);
+  for (size_t i = 1; i < r.sections.size(); ++i)
+    ASSERT_EQ(mpk_decoder_add_section(d, r.sections[i].bytes.data(), r.sections[i].bytes.size()), MPK_OK) << i;
+  ASSERT_EQ(mpk_decoder_get_indices(d, nullptr, 0, &count), MPK_OK);
+  EXPECT_EQ(count, mesh.triangle_count());
+  mpk_decoder_destroy(d);
+  // Every strict prefix of the CONNECTIVITY section is an error, never a crash.
+  const auto& conn = r.sections[1].bytes;
+  for (size_t n = 0; n < conn.size(); ++n) {
+    ASSERT_EQ(mpk_decoder_create(h.data(), h.size(), nullptr, 0, &d), MPK_OK);
+    EXPECT_NE(mpk_decoder_add_section(d, conn.data(), n), MPK_OK) << n;
+    mpk_decoder_destroy(d);
+  }
 }

@@ -189,9 +189,53 @@ TEST_F(GltfTools, RequiredHasNoFallbackAndDecodesTheSame) {
   ASSERT_TRUE(j.contains("extensionsRequired"));
   EXPECT_EQ(j["extensionsRequired"][0], "EXT_morph_pca_compression");
   ExpectValid(P("r.glb"));
-  json a = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("r.glb")));
+  // With the input's vertex order kept, the required form holds the very stream of the
+  // fallback form; by default it holds the stream of the renumbered mesh (spec A.15), a
+  // different encode that meets the same target.
+  json kq = ToolJson("pack --quiet --required --keep-vertex-order " + Quote(P("s.glb")) + " -o " + Quote(P("k.glb")));
+  json a = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("k.glb")));
   json b = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("f.glb")));
   EXPECT_NEAR(a["meshes"][0]["kgError"].get<double>(), b["meshes"][0]["kgError"].get<double>(), 1e-6);
+  json c = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("r.glb")));
+  EXPECT_LE(c["meshes"][0]["kgError"].get<double>(), 0.1428 + 1e-6);
+  EXPECT_NEAR(c["meshes"][0]["kgError"].get<double>(), rq["meshes"][0]["kgError"].get<double>(), 1e-3);
+}
+
+// spec 3.2 / A.15: --required puts the triangles into the stream (no index bytes in the
+// file), reorders the vertices with every attribute, and eval lines the result up with the
+// source; --keep-vertex-order keeps plain indices and the input order.
+TEST_F(GltfTools, RequiredCarriesTheTrianglesInTheStream) {
+  ASSERT_EQ(Tool("sample --frames 20 --resolution 12 -o " + Quote(P("s.glb"))).exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("src/"))).exit_code, 0);
+  json rq = ToolJson("pack --quiet --required " + Quote(P("src")) + " -o " + Quote(P("r.glb")));
+  json kp = ToolJson("pack --quiet --required --keep-vertex-order " + Quote(P("src")) + " -o " + Quote(P("k.glb")));
+  json ir = ToolJson("info " + Quote(P("r.glb")));
+  json ik = ToolJson("info " + Quote(P("k.glb")));
+  EXPECT_EQ(ir["meshes"][0]["bytes"]["indices"], 0);
+  EXPECT_GT(ir["meshes"][0]["bytes"]["connectivity"].get<size_t>(), 0u);
+  EXPECT_EQ(ik["meshes"][0]["bytes"]["connectivity"], 0);
+  EXPECT_GT(ik["meshes"][0]["bytes"]["indices"].get<size_t>(), ir["meshes"][0]["bytes"]["connectivity"].get<size_t>());
+  EXPECT_LT(rq["bytes"].get<size_t>(), kp["bytes"].get<size_t>());
+  json j = GltfJson(P("r.glb"));
+  const json& ext = j["meshes"][0]["extensions"]["EXT_morph_pca_compression"];
+  ASSERT_TRUE(ext["sections"].contains("connectivity"));
+  const json& idx = j["accessors"][j["meshes"][0]["primitives"][0]["indices"].get<size_t>()];
+  EXPECT_FALSE(idx.contains("bufferView"));
+  EXPECT_FALSE(GltfJson(P("k.glb"))["meshes"][0]["extensions"]["EXT_morph_pca_compression"]["sections"].contains("connectivity"));
+  ExpectValid(P("r.glb"));
+  ExpectValid(P("k.glb"));
+  // Same error either way, measured against the source frames in their own order.
+  json er = ToolJson("eval " + Quote(P("src")) + " " + Quote(P("r.glb")));
+  json ek = ToolJson("eval " + Quote(P("src")) + " " + Quote(P("k.glb")));
+  EXPECT_EQ(er["meshes"][0]["vertexOrder"], "stream");
+  EXPECT_EQ(ek["meshes"][0]["vertexOrder"], "same");
+  EXPECT_NEAR(er["meshes"][0]["kgError"].get<double>(), rq["meshes"][0]["kgError"].get<double>(), 1e-3);
+  EXPECT_LE(er["meshes"][0]["kgError"].get<double>(), 0.1428 + 1e-6);
+  // Unpacked to standard glTF: plain indices again, valid, same result.
+  ASSERT_EQ(Tool("unpack " + Quote(P("r.glb")) + " -o " + Quote(P("u.glb"))).exit_code, 0);
+  ExpectValid(P("u.glb"));
+  json eu = ToolJson("eval " + Quote(P("src")) + " " + Quote(P("u.glb")));
+  EXPECT_NEAR(eu["meshes"][0]["kgError"].get<double>(), er["meshes"][0]["kgError"].get<double>(), 1e-6);
 }
 
 TEST_F(GltfTools, UnpackToObjFramesKeepsVertexOrder) {

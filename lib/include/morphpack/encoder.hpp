@@ -42,6 +42,13 @@ struct EncoderOptions {
   // it weighs a larger basis at its real cost.
   double container_bytes_per_basis = 0.0;
 
+  // Carry the triangle list in the stream (a CONNECTIVITY section, spec A.15) instead of
+  // leaving it to the container. The connectivity coder renumbers the vertices in its
+  // traversal order (EncodeResult::vertex_order) and may reorder the triangles
+  // (EncodeResult::triangles); the caller applies the same order to anything else it stores
+  // per vertex.
+  bool connectivity_in_stream = false;
+
   // Progress callback, called with a fraction in [0, 1] and a phase name; may be empty.
   void (*progress)(double fraction, const char* phase, void* user) = nullptr;
   void* progress_user = nullptr;
@@ -53,6 +60,7 @@ enum class SectionKind : uint8_t {
   kGrouping = 3,
   kCoarse = 4,
   kLevel = 5,
+  kConnectivity = 6,
 };
 
 struct EncodedSection {
@@ -72,6 +80,7 @@ struct EncodeStats {
   uint32_t coarse_vertex_count = 0;
   // Bytes per part, and the empirical (order-0) entropy of the same residual symbols.
   size_t header_bytes = 0, basis_bytes = 0, grouping_bytes = 0, coarse_bytes = 0;
+  size_t connectivity_bytes = 0;  // the CONNECTIVITY section, 0 without one
   std::vector<size_t> level_bytes;  // index i: level i+1
   double residual_entropy_bits = 0.0;  // order-0 entropy * count, coarse + levels
   double residual_coded_bits = 0.0;    // what the range coder spent on them
@@ -80,20 +89,34 @@ struct EncodeStats {
 };
 
 struct EncodeResult {
-  std::vector<EncodedSection> sections;  // in stream order: header, basis, grouping, coarse,
-                                         // level n, ..., level 1
+  std::vector<EncodedSection> sections;  // in stream order: header, [connectivity], basis,
+                                         // grouping, coarse, level n, ..., level 1
   EncodeStats stats;
+  // With connectivity_in_stream: vertex_order[v] is the stream's index of input vertex v, and
+  // triangles the list the decoder will produce, in stream numbering. Otherwise vertex_order
+  // is empty (the identity) and triangles the input's.
+  std::vector<uint32_t> vertex_order;
+  std::vector<uint32_t> triangles;
 };
 
 // Encodes a dynamic mesh. Fails with a message on unusable input (no frames, NaN, index out
 // of range) or options.
 Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResult* result);
 
-// The standalone container (spec A.10): triangles and all sections in one buffer.
+// The vertex order and triangle list that Encode with connectivity_in_stream gives `mesh`
+// (spec A.15: the connectivity coder's traversal order), without encoding anything else:
+// new_from_old[v] is the stream index of vertex v. Lets a caller reorder data of its own, or
+// line up a decoded result with its source (morphpack eval does).
+Status StreamVertexOrder(const DynamicMesh& mesh, std::vector<uint32_t>* new_from_old,
+                         std::vector<uint32_t>* triangles);
+
+// The standalone container (spec A.10): triangles (version 1, or none in version 2 when the
+// stream has its CONNECTIVITY section) and all sections in one buffer.
 std::vector<uint8_t> PackContainer(const DynamicMesh& mesh, const EncodeResult& result);
 
 // Decodes a container (or, given the sections and triangles, a stream) back into a dynamic
-// mesh; levels < 0 decodes all. Convenience over the C API.
+// mesh; levels < 0 decodes all. Convenience over the C API. A stream with a CONNECTIVITY
+// section takes no triangles (pass an empty list); the result is in stream vertex order.
 Status DecodeContainer(const std::vector<uint8_t>& bytes, DynamicMesh* out, int levels = -1);
 Status DecodeSections(const std::vector<EncodedSection>& sections,
                       const std::vector<uint32_t>& triangles, uint32_t vertex_count,

@@ -54,6 +54,7 @@ typedef struct mpk_info {
   uint32_t basis_count;    /* K: PCA basis vectors */
   uint32_t level_count;    /* n: decimation levels (0 = parallelogram prediction only) */
   float coefficient_step;  /* quantization step of the PCA coefficients, in position units */
+  uint32_t has_connectivity; /* 1: a CONNECTIVITY section carries the triangles (A.15) */
 } mpk_info;
 
 /* Reads the HEADER section (spec A.3). Cheap: touches only its bytes. */
@@ -68,6 +69,8 @@ typedef struct mpk_decoder mpk_decoder;
  */
 mpk_result mpk_decoder_create(const void* header, size_t header_size, const uint32_t* triangles,
                               size_t index_count, mpk_decoder** out);
+/* A HEADER with the connectivity flag (spec A.3, A.15) takes no triangles (null, 0; anything
+ * else is MPK_ERROR_ARGUMENT): the next section is CONNECTIVITY, which carries them. */
 
 /* Adds the next section in the order of spec A.2. A failed section leaves the decoder in the
  * state it had before the call; a later, correct section may still be added. */
@@ -106,6 +109,13 @@ mpk_result mpk_decoder_get_positions(const mpk_decoder* decoder, uint32_t frame,
  * triangles; otherwise up to capacity triangles (3 indices each) are written. */
 mpk_result mpk_decoder_get_triangles(const mpk_decoder* decoder, uint32_t* dst, size_t capacity,
                                      size_t* count);
+
+/* The full-resolution triangle list (3 indices per triangle): the one given to
+ * mpk_decoder_create, or, for a stream with a CONNECTIVITY section (spec A.15), the one it
+ * decoded. Valid once the triangles are known. With dst null, *count receives the number of
+ * triangles; otherwise up to capacity triangles are written. */
+mpk_result mpk_decoder_get_indices(const mpk_decoder* decoder, uint32_t* dst, size_t capacity,
+                                   size_t* count);
 
 void mpk_decoder_destroy(mpk_decoder* decoder);
 

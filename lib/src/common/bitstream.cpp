@@ -1,5 +1,6 @@
 #include "common/bitstream.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -67,7 +68,7 @@ int ParseSection(const uint8_t* data, size_t size, SectionView* out, std::string
   out->index = data[1];
   out->payload = data + 2;
   out->payload_size = size - 6;
-  if (out->type < kSectionHeader || out->type > kSectionLevel) {
+  if (out->type < kSectionHeader || out->type > kSectionConnectivity) {
     *message = "unknown section type " + std::to_string(out->type);
     return MPK_ERROR_CORRUPT;
   }
@@ -78,8 +79,8 @@ std::vector<uint8_t> WriteHeaderSection(const StreamHeader& h) {
   ByteWriter w;
   for (uint8_t b : kMagic) w.U8(b);
   w.U8(h.version_major);
-  w.U8(h.version_minor);
-  w.U16(0);  // flags, reserved
+  w.U8(std::max(h.version_minor, MinorVersionFor(h.flags)));
+  w.U16(h.flags);
   w.U32(h.vertex_count);
   w.U32(h.triangle_count);
   w.U32(h.frame_count);
@@ -131,10 +132,11 @@ int ReadHeaderSection(const uint8_t* data, size_t size, StreamHeader* h, std::st
   }
   h->basis_count = k;
   h->level_count = levels;
-  if (flags != 0 || reserved != 0) {
+  if ((flags & ~kFlagConnectivity) != 0 || reserved != 0) {
     *message = "HEADER: reserved flags are not zero";
     return MPK_ERROR_CORRUPT;
   }
+  h->flags = flags;
   if (h->vertex_count == 0 || h->vertex_count > kMaxVertices) {
     *message = "HEADER: vertexCount " + std::to_string(h->vertex_count) + " outside 1.." +
                std::to_string(kMaxVertices);

@@ -18,7 +18,15 @@ enum SectionType : uint8_t {
   kSectionGrouping = 3,
   kSectionCoarse = 4,
   kSectionLevel = 5,
+  kSectionConnectivity = 6,  // version 1.1: the triangle list (spec A.15)
 };
+
+// HEADER flags (spec A.3). Bit 0, version 1.1: a CONNECTIVITY section follows the HEADER and
+// carries the triangle list, so the carrier stores none.
+constexpr uint16_t kFlagConnectivity = 1;
+// versionMinor a writer puts in a HEADER with the given flags: 1 when a 1.1 feature is used,
+// so that 1.0 streams stay byte for byte what they were.
+inline uint8_t MinorVersionFor(uint16_t flags) { return flags ? 1 : 0; }
 
 // Decoder limits (spec A.9). A stream over any of them is rejected before allocation.
 constexpr uint32_t kMaxVertices = 1u << 24;
@@ -79,6 +87,7 @@ int ParseSection(const uint8_t* data, size_t size, SectionView* out, std::string
 struct StreamHeader {
   uint8_t version_major = kVersionMajor;
   uint8_t version_minor = kVersionMinor;
+  uint16_t flags = 0;  // kFlagConnectivity or 0
   uint32_t vertex_count = 0;
   uint32_t triangle_count = 0;
   uint32_t frame_count = 0;
@@ -86,6 +95,9 @@ struct StreamHeader {
   uint32_t level_count = 0;
   float step = 0.0f;
   std::vector<uint32_t> level_vertex_counts;  // vertices removed at step 1..n
+  bool has_connectivity() const { return (flags & kFlagConnectivity) != 0; }
+  // Sections of a complete stream: HEADER, [CONNECTIVITY], BASIS, GROUPING, COARSE, n LEVEL.
+  uint32_t section_count() const { return 4 + (has_connectivity() ? 1 : 0) + level_count; }
 };
 
 std::vector<uint8_t> WriteHeaderSection(const StreamHeader& h);

@@ -11,6 +11,7 @@
 #include "common/basis_coder.h"
 #include "common/bitstream.h"
 #include "common/coefficient_coder.h"
+#include "common/connectivity_coder.h"
 #include "common/range_coder.h"
 #include "common/topology.h"
 #include "morphpack/morphpack.h"
@@ -42,8 +43,12 @@ struct mpk_decoder {
 
   uint32_t K() const { return header.basis_count; }
   uint32_t V() const { return header.vertex_count; }
-  // Sections expected: HEADER, BASIS, GROUPING, COARSE, then level_count LEVEL sections.
-  bool CoarseDone() const { return sections_done >= 4; }
+  // Sections expected: HEADER, [CONNECTIVITY when the HEADER says so], BASIS, GROUPING,
+  // COARSE, then level_count LEVEL sections. Logical() counts them without CONNECTIVITY.
+  uint32_t Extra() const { return header.has_connectivity() ? 1 : 0; }
+  uint32_t Logical() const { return sections_done > Extra() ? sections_done - Extra() : 1; }
+  bool BasisDone() const { return Logical() >= 2; }
+  bool CoarseDone() const { return Logical() >= 4; }
 };
 
 namespace {
@@ -71,6 +76,16 @@ void PredictUnrefined(uint32_t first_unrefined_step, const std::vector<LevelReco
       }
     }
   }
+}
+
+mpk_result AddConnectivity(mpk_decoder* d, const SectionView& s) {
+  std::vector<uint32_t> triangles;
+  std::string msg;
+  if (!DecodeConnectivity(s.payload, s.payload_size, d->V(), d->header.triangle_count, &triangles, &msg)) {
+    return Fail(d, MPK_ERROR_CORRUPT, "CONNECTIVITY: " + msg);
+  }
+  d->indices = std::move(triangles);
+  return MPK_OK;
 }
 
 mpk_result AddBasis(mpk_decoder* d, const SectionView& s) {
@@ -260,6 +275,7 @@ mpk_result mpk_read_header(const void* header, size_t size, mpk_info* info) {
   info->basis_count = h.basis_count;
   info->level_count = h.level_count;
   info->coefficient_step = h.step;
+  info->has_connectivity = h.has_connectivity() ? 1u : 0u;
   return MPK_OK;
 }
 
@@ -273,9 +289,16 @@ mpk_result mpk_decoder_create(const void* header, size_t header_size, const uint
     std::string msg;
     int r = ReadHeaderSection(static_cast<const uint8_t*>(header), header_size, &d->header, &msg);
     if (r != MPK_OK) return mpk_result(r);
-    if (index_count % 3 != 0 || index_count / 3 != d->header.triangle_count) return MPK_ERROR_TOPOLOGY;
     // Every vertex could belong to a triangle (spec A.9): ties V to the bytes given.
     if (uint64_t(d->header.vertex_count) > 3ull * d->header.triangle_count + 3) return MPK_ERROR_TOPOLOGY;
+    if (d->header.has_connectivity()) {
+      // The triangles come from the CONNECTIVITY section (spec A.15); a carrier's list
+      // would be a second, possibly different, truth.
+      if (index_count != 0) return MPK_ERROR_ARGUMENT;
+      *out = d.release();
+      return MPK_OK;
+    }
+    if (index_count % 3 != 0 || index_count / 3 != d->header.triangle_count) return MPK_ERROR_TOPOLOGY;
     for (size_t i = 0; i < index_count; ++i) {
       if (triangles[i] >= d->header.vertex_count) return MPK_ERROR_TOPOLOGY;
     }
@@ -295,10 +318,13 @@ mpk_result mpk_decoder_add_section(mpk_decoder* d, const void* data, size_t size
     std::string msg;
     int r = ParseSection(static_cast<const uint8_t*>(data), size, &s, &msg);
     if (r != MPK_OK) return Fail(d, r, msg);
-    const uint32_t total = 4 + d->header.level_count;
+    const uint32_t total = d->header.section_count();
     if (d->sections_done >= total) return Fail(d, MPK_ERROR_ORDER, "all sections were already added");
     static const uint8_t kExpected[] = {kSectionHeader, kSectionBasis, kSectionGrouping, kSectionCoarse};
-    uint8_t expected = d->sections_done < 4 ? kExpected[d->sections_done] : uint8_t(kSectionLevel);
+    const bool connectivity_next = d->header.has_connectivity() && d->sections_done == 1;
+    const uint32_t logical = d->Logical();
+    uint8_t expected = connectivity_next ? uint8_t(kSectionConnectivity)
+                                         : (logical < 4 ? kExpected[logical] : uint8_t(kSectionLevel));
     if (s.type != expected) {
       return Fail(d, MPK_ERROR_ORDER,
                   "section of type " + std::to_string(s.type) + " where type " + std::to_string(expected) + " was expected");
@@ -306,6 +332,7 @@ mpk_result mpk_decoder_add_section(mpk_decoder* d, const void* data, size_t size
     if (s.type != kSectionLevel && s.index != 0) return Fail(d, MPK_ERROR_CORRUPT, "non-zero index on a non-LEVEL section");
     mpk_result res = MPK_OK;
     switch (s.type) {
+      case kSectionConnectivity: res = AddConnectivity(d, s); break;
       case kSectionBasis: res = AddBasis(d, s); break;
       case kSectionGrouping: res = AddGrouping(d, s); break;
       case kSectionCoarse: res = AddCoarse(d, s); break;
@@ -325,7 +352,7 @@ mpk_result mpk_decoder_get_info(const mpk_decoder* d, mpk_info* info) {
   if (d == nullptr || info == nullptr) return MPK_ERROR_ARGUMENT;
   const StreamHeader& h = d->header;
   *info = mpk_info{h.version_major, h.version_minor, h.vertex_count, h.triangle_count,
-                   h.frame_count,   h.basis_count,   h.level_count,  h.step};
+                   h.frame_count,   h.basis_count,   h.level_count,  h.step, h.has_connectivity() ? 1u : 0u};
   return MPK_OK;
 }
 
@@ -335,7 +362,7 @@ uint32_t mpk_decoder_levels_refined(const mpk_decoder* d) { return d ? d->refine
 
 mpk_result mpk_decoder_get_basis(const mpk_decoder* d, float* mean, float* basis) {
   if (d == nullptr) return MPK_ERROR_ARGUMENT;
-  if (d->sections_done < 2) return MPK_ERROR_ORDER;
+  if (!d->BasisDone()) return MPK_ERROR_ORDER;
   if (mean) std::memcpy(mean, d->mean.data(), d->mean.size() * sizeof(float));
   if (basis) std::memcpy(basis, d->basis.data(), d->basis.size() * sizeof(float));
   return MPK_OK;
@@ -431,6 +458,16 @@ mpk_result mpk_decoder_get_triangles(const mpk_decoder* d, uint32_t* dst, size_t
   }
 }
 
+mpk_result mpk_decoder_get_indices(const mpk_decoder* d, uint32_t* dst, size_t capacity, size_t* count) {
+  if (d == nullptr || count == nullptr) return MPK_ERROR_ARGUMENT;
+  if (d->header.has_connectivity() && d->sections_done < 2) return MPK_ERROR_ORDER;
+  *count = d->indices.size() / 3;
+  if (dst == nullptr) return MPK_OK;
+  if (capacity < *count) return MPK_ERROR_ARGUMENT;
+  std::memcpy(dst, d->indices.data(), d->indices.size() * sizeof(uint32_t));
+  return MPK_OK;
+}
+
 void mpk_decoder_destroy(mpk_decoder* d) { delete d; }
 
 mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out) {
@@ -447,8 +484,14 @@ mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out
   if (!in.U32(&version) || !in.U32(&vertex_count) || !in.U32(&triangle_count) || !in.U32(&section_count)) {
     return MPK_ERROR_TRUNCATED;
   }
-  if (version != 1) return MPK_ERROR_VERSION;
-  if (section_count < 4 || section_count > 4 + kMaxLevels || triangle_count > kMaxTriangles) return MPK_ERROR_LIMIT;
+  // Version 1 stores the triangle list; version 2 (spec A.10) leaves it to the stream's
+  // CONNECTIVITY section.
+  if (version != 1 && version != 2) return MPK_ERROR_VERSION;
+  const uint32_t extra = version == 2 ? 1 : 0;
+  if (section_count < 4 + extra || section_count > 4 + extra + kMaxLevels || triangle_count > kMaxTriangles) {
+    return MPK_ERROR_LIMIT;
+  }
+  const uint64_t index_bytes = version == 1 ? uint64_t(triangle_count) * 12 : 0;
   std::vector<uint32_t> sizes(section_count);
   uint64_t total = 0;
   for (auto& s : sizes) {
@@ -456,12 +499,21 @@ mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out
     total += s;
   }
   // Declared sizes against the bytes present, before any allocation.
-  if (uint64_t(triangle_count) * 12 + total > in.Remaining()) return MPK_ERROR_TRUNCATED;
-  if (uint64_t(triangle_count) * 12 + total < in.Remaining()) return MPK_ERROR_TRAILING;
+  if (index_bytes + total > in.Remaining()) return MPK_ERROR_TRUNCATED;
+  if (index_bytes + total < in.Remaining()) return MPK_ERROR_TRAILING;
   try {
-    std::vector<uint32_t> indices(size_t(triangle_count) * 3);
+    std::vector<uint32_t> indices(size_t(index_bytes / 4));
     for (auto& i : indices) in.U32(&i);
     const uint8_t* p = in.Current();
+    {
+      // A.10-8: the container version and the HEADER's connectivity flag agree.
+      StreamHeader h;
+      std::string msg;
+      int hr = ReadHeaderSection(p, sizes[0], &h, &msg);
+      if (hr != MPK_OK) return mpk_result(hr);
+      if (h.has_connectivity() != (version == 2)) return MPK_ERROR_CORRUPT;
+      if (version == 2 && h.triangle_count != triangle_count) return MPK_ERROR_CORRUPT;
+    }
     mpk_decoder* d = nullptr;
     mpk_result r = mpk_decoder_create(p, sizes[0], indices.data(), indices.size(), &d);
     if (r != MPK_OK) return r;
@@ -478,7 +530,7 @@ mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out
       }
       p += sizes[i];
     }
-    if (d->sections_done != 4 + d->header.level_count) {
+    if (d->sections_done != d->header.section_count()) {
       mpk_decoder_destroy(d);
       return MPK_ERROR_TRUNCATED;
     }

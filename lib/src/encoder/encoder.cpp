@@ -14,6 +14,7 @@
 #include "common/basis_coder.h"
 #include "common/bitstream.h"
 #include "common/coefficient_coder.h"
+#include "common/connectivity_coder.h"
 #include "common/range_coder.h"
 #include "common/topology.h"
 #include "encoder/decimation.h"
@@ -23,7 +24,7 @@
 namespace morphpack {
 
 size_t EncodeStats::total_bytes() const {
-  size_t t = header_bytes + basis_bytes + grouping_bytes + coarse_bytes;
+  size_t t = header_bytes + connectivity_bytes + basis_bytes + grouping_bytes + coarse_bytes;
   for (size_t b : level_bytes) t += b;
   return t;
 }
@@ -449,7 +450,7 @@ Status Validate(const DynamicMesh& m) {
 
 }  // namespace
 
-Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResult* result) {
+static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResult* result) {
   auto t_start = std::chrono::steady_clock::now();
   Status st = Validate(mesh);
   if (!st.ok()) return st;
@@ -688,15 +689,75 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
   return Status::Ok();
 }
 
+Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResult* result) {
+  if (!options.connectivity_in_stream) {
+    Status st = EncodeCore(mesh, options, result);
+    if (st.ok()) {
+      result->vertex_order.clear();
+      result->triangles = mesh.triangles;
+    }
+    return st;
+  }
+  auto t_start = std::chrono::steady_clock::now();
+  Status st = Validate(mesh);
+  if (!st.ok()) return st;
+  // The connectivity coder numbers vertices in its traversal order (spec A.15); everything
+  // after it works on the renumbered mesh, so the decoder never needs the input order.
+  ConnectivityEncoding ce;
+  st = EncodeConnectivity(mesh.vertex_count, mesh.triangles, &ce);
+  if (!st.ok()) return st;
+  DynamicMesh renumbered;
+  renumbered.vertex_count = mesh.vertex_count;
+  renumbered.frame_count = mesh.frame_count;
+  renumbered.triangles = ce.triangles;
+  renumbered.positions.resize(mesh.positions.size());
+  for (uint32_t f = 0; f < mesh.frame_count; ++f) {
+    const float* src = mesh.frame(f);
+    float* dst = renumbered.frame(f);
+    for (uint32_t v = 0; v < mesh.vertex_count; ++v) {
+      for (int a = 0; a < 3; ++a) dst[3 * size_t(ce.new_from_old[v]) + size_t(a)] = src[3 * size_t(v) + size_t(a)];
+    }
+  }
+  st = EncodeCore(renumbered, options, result);
+  if (!st.ok()) return st;
+  StreamHeader h;
+  std::string msg;
+  if (ReadHeaderSection(result->sections[0].bytes.data(), result->sections[0].bytes.size(), &h, &msg) != MPK_OK) {
+    return Status::Error(StatusCode::kInternal, "re-reading the HEADER failed: " + msg);
+  }
+  h.flags = kFlagConnectivity;
+  result->sections[0].bytes = WriteHeaderSection(h);
+  result->sections.insert(result->sections.begin() + 1,
+                          EncodedSection{SectionKind::kConnectivity, 0, FrameSection(kSectionConnectivity, 0, ce.bytes)});
+  result->stats.connectivity_bytes = result->sections[1].bytes.size();
+  result->stats.encode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  result->vertex_order = std::move(ce.new_from_old);
+  result->triangles = std::move(ce.triangles);
+  return Status::Ok();
+}
+
+Status StreamVertexOrder(const DynamicMesh& mesh, std::vector<uint32_t>* new_from_old,
+                         std::vector<uint32_t>* triangles) {
+  ConnectivityEncoding ce;
+  Status st = EncodeConnectivity(mesh.vertex_count, mesh.triangles, &ce);
+  if (!st.ok()) return st;
+  *new_from_old = std::move(ce.new_from_old);
+  *triangles = std::move(ce.triangles);
+  return Status::Ok();
+}
+
 std::vector<uint8_t> PackContainer(const DynamicMesh& mesh, const EncodeResult& result) {
+  const bool in_stream = result.sections.size() > 1 && result.sections[1].kind == SectionKind::kConnectivity;
   ByteWriter w;
   for (char c : std::string("MPKC")) w.U8(uint8_t(c));
-  w.U32(1);
+  w.U32(in_stream ? 2 : 1);
   w.U32(mesh.vertex_count);
   w.U32(mesh.triangle_count());
   w.U32(uint32_t(result.sections.size()));
   for (const auto& s : result.sections) w.U32(uint32_t(s.bytes.size()));
-  for (uint32_t i : mesh.triangles) w.U32(i);
+  if (!in_stream) {
+    for (uint32_t i : result.triangles.empty() ? mesh.triangles : result.triangles) w.U32(i);
+  }
   for (const auto& s : result.sections) w.Append(s.bytes);
   return std::move(w.bytes);
 }
@@ -735,10 +796,12 @@ Status DecodeSections(const std::vector<EncodedSection>& sections, const std::ve
                                                    " differs from the mesh's " + std::to_string(vertex_count));
   }
   mpk_decoder* d = nullptr;
-  r = mpk_decoder_create(sections[0].bytes.data(), sections[0].bytes.size(), triangles.data(), triangles.size(), &d);
+  const bool in_stream = sections.size() > 1 && sections[1].kind == SectionKind::kConnectivity;
+  r = mpk_decoder_create(sections[0].bytes.data(), sections[0].bytes.size(), in_stream ? nullptr : triangles.data(),
+                         in_stream ? 0 : triangles.size(), &d);
   if (r != MPK_OK) return DecoderError(r, nullptr, "header");
   std::unique_ptr<mpk_decoder, void (*)(mpk_decoder*)> guard(d, mpk_decoder_destroy);
-  size_t wanted = levels < 0 ? sections.size() : std::min(sections.size(), size_t(4 + levels));
+  size_t wanted = levels < 0 ? sections.size() : std::min(sections.size(), size_t(4 + (in_stream ? 1 : 0) + levels));
   for (size_t i = 1; i < wanted; ++i) {
     r = mpk_decoder_add_section(d, sections[i].bytes.data(), sections[i].bytes.size());
     if (r != MPK_OK) return DecoderError(r, d, "section " + std::to_string(i));
@@ -756,14 +819,15 @@ Status DecodeContainer(const std::vector<uint8_t>& bytes, DynamicMesh* out, int 
   mpk_decoder_get_info(d, &info);
   mpk_decoder_destroy(d);
   ByteReader in(bytes.data(), bytes.size());
-  in.Skip(8);
-  uint32_t V, T, count;
+  in.Skip(4);
+  uint32_t version, V, T, count;
+  in.U32(&version);
   in.U32(&V);
   in.U32(&T);
   in.U32(&count);
   std::vector<uint32_t> sizes(count);
   for (auto& s : sizes) in.U32(&s);
-  std::vector<uint32_t> triangles(size_t(T) * 3);
+  std::vector<uint32_t> triangles(version == 1 ? size_t(T) * 3 : 0);
   for (auto& i : triangles) in.U32(&i);
   std::vector<EncodedSection> sections(count);
   for (uint32_t i = 0; i < count; ++i) {
