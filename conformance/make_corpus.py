@@ -28,7 +28,8 @@ import zlib
 
 EXT = "EXT_morph_pca_compression"
 HERE = os.path.dirname(os.path.abspath(__file__))
-AREAS = ["valid", "extension", "sections", "header", "primitives", "clips", "data", "stream", "file"]
+AREAS = ["valid", "extension", "sections", "header", "primitives", "clips", "data", "stream", "connectivity",
+         "file"]
 RULE_CODES = {
     "R1": "EXT_NOT_DECLARED", "R2": "EXT_REQUIRED_WITHOUT_FALLBACK", "R3": "EXT_PROPERTY_INVALID",
     "R4": "SECTION_VIEW_INVALID", "R5": "SECTION_VIEW_SHARED", "R6": "SECTION_COUNT_MISMATCH",
@@ -38,7 +39,7 @@ RULE_CODES = {
     "R14": "TARGET_LAYOUT_INVALID", "R15": "CLIP_SAMPLER_INVALID", "R16": "CLIP_OUTPUT_INVALID",
     "R17": "CLIP_RANGE_INVALID", "R18": "CLIP_DUPLICATE", "R19": "WEIGHTS_CHANNEL_UNLISTED",
     "R20": "DEFAULT_WEIGHTS_INVALID", "R21": "STREAM_INVALID", "R22": "MIN_MAX_MISMATCH",
-    "R23": "FALLBACK_MISMATCH",
+    "R23": "FALLBACK_MISMATCH", "R24": "CONNECTIVITY_LAYOUT_INVALID", "R25": "CONNECTIVITY_MISMATCH",
 }
 OWN_CODES = set(RULE_CODES.values()) | {"FILE_INVALID", "GLTF_DATA_INVALID"}
 
@@ -345,25 +346,26 @@ def build(c):
 
     # --- valid -------------------------------------------------------------------------------
     for levels in range(0, 5):
-        j, b = c.base("blob-L%d" % levels, c.pack(blob, "--required", "--levels", str(levels)))
+        j, b = c.base("blob-L%d" % levels, c.pack(blob, "--required", "--keep-vertex-order", "--levels", str(levels)))
         c.add("valid", "blob-required-levels-%d" % levels, glb_bytes(j, b), "all",
-              note="morphpack sample --frames 6 --resolution 4; pack --required --levels %d" % levels)
+              note="morphpack sample --frames 6 --resolution 4; pack --required --keep-vertex-order --levels %d"
+                   " (plain indices)" % levels)
     j, b = c.base("fallback", c.pack(blob3, "--levels", "1", "--basis", "2", "--step", "0"))
     c.add("valid", "blob-fallback-levels-1", glb_bytes(j, b), "all",
           note="fallback form: every decoded accessor has data (R2, R23)")
     for shape, levels in (("sheet", 2), ("components", 1), ("nonmanifold", 2)):
         src = c.sample(shape, 5, 4)
-        j, b = c.base(shape, c.pack(src, "--required", "--levels", str(levels)))
+        j, b = c.base(shape, c.pack(src, "--required", "--keep-vertex-order", "--levels", str(levels)))
         c.add("valid", "%s-required-levels-%d" % (shape, levels), glb_bytes(j, b), "all",
               note="morphpack sample --shape %s" % shape)
-    j, b = c.base("multi-required", c.pack(multi, "--required"))
+    j, b = c.base("multi-required", c.pack(multi, "--required", "--keep-vertex-order"))
     c.add("valid", "multi-required", glb_bytes(j, b), "all",
           note="2 meshes, 3 primitives (one without indices), 3 clips (one STEP), welded seams (vertexMap)")
     c.add("valid", "multi-required-text", gltf_bytes(j, b), "all", ext=".gltf",
           note="the same as .gltf with an embedded data URI buffer")
     patches = os.path.join(c.tmp, "patches-input.glb")
     patches_input(patches)
-    j, b = c.base("patches", c.pack(patches, "--required"))
+    j, b = c.base("patches", c.pack(patches, "--required", "--keep-vertex-order"))
     c.add("valid", "two-primitives-concatenation-map", glb_bytes(j, b), "all",
           note="two primitives without vertexMap: codec vertices 0..8 and 9..17 (R12)")
     j, b = c.base("multi-fallback", c.pack(multi, "--basis", "1", "--step", "0"))
@@ -376,6 +378,17 @@ def build(c):
     j, b = c.base("blob-L2", None)
     j["animations"][0]["samplers"][0]["interpolation"] = "STEP"
     c.add("valid", "blob-step-sampler", glb_bytes(j, b), "all", note="a STEP clip sampler (R15)")
+
+    # With sections.connectivity: pack --required without --keep-vertex-order (spec section 4).
+    for name, src, levels in (("blob", blob, 2), ("sheet", c.sample("sheet", 5, 4), 1),
+                              ("components", c.sample("components", 5, 4), 0)):
+        j, b = c.base("%s-C%d" % (name, levels), c.pack(src, "--required", "--levels", str(levels)))
+        assert "connectivity" in ext(j)["sections"], name
+        c.add("valid", "%s-required-connectivity-levels-%d" % (name, levels), glb_bytes(j, b), "all",
+              note="pack --required --levels %d: the triangles in a CONNECTIVITY section (R24, R25)" % levels)
+    j, b = c.base("blob-C2", None)
+    c.add("valid", "blob-required-connectivity-text", gltf_bytes(j, b), "all", ext=".gltf",
+          note="the same as .gltf with an embedded data URI buffer")
 
     R = lambda: c.base("blob-L2", None)       # required, 2 levels
     F = lambda: c.base("fallback", None)      # fallback, 1 level
@@ -558,6 +571,45 @@ def build(c):
     j, b = R()
     c.search("stream", "coarse-residual-corrupted", j, b, "coarse", 12, "MPK_ERROR_", "R21",
              "a corrupted COARSE residual")
+
+    # --- connectivity (R24, R25) -------------------------------------------------------------
+    C = lambda: c.base("blob-C2", None)       # required, 2 levels, sections.connectivity
+    def indices(j):
+        return j["accessors"][j["meshes"][0]["primitives"][0]["indices"]]
+    j, b = C(); acc = indices(j)
+    size = {5123: 2, 5125: 4}[acc["componentType"]]
+    while len(b) % 4:
+        b.append(0)
+    j["bufferViews"].append({"buffer": 0, "byteOffset": len(b), "byteLength": size * acc["count"], "target": 34963})
+    b += struct.pack("<%d%s" % (acc["count"], "H" if size == 2 else "I"), *([0, 1, 2] * (acc["count"] // 3)))
+    j["buffers"][0]["byteLength"] = len(b)
+    acc["bufferView"] = len(j["bufferViews"]) - 1
+    c.add("connectivity", "indices-with-buffer-view", glb_bytes(j, b), "R24", "CONNECTIVITY_LAYOUT_INVALID",
+          note="the indices accessor given a bufferView of its own")
+    j, b = C(); mesh = j["meshes"][0]
+    mesh["primitives"].append(copy.deepcopy(mesh["primitives"][0])); ext(j)["primitives"].append({})
+    c.add("connectivity", "two-primitives", glb_bytes(j, b), "R24", "CONNECTIVITY_LAYOUT_INVALID",
+          note="the mesh's primitive duplicated (and an extension primitive entry added, R9)")
+    j, b = C(); ext(j)["primitives"][0]["vertexMap"] = j["meshes"][0]["primitives"][0]["indices"]
+    c.add("connectivity", "with-vertex-map", glb_bytes(j, b), "R24", "CONNECTIVITY_LAYOUT_INVALID",
+          note="a vertexMap beside sections.connectivity")
+    j, b = C(); indices(j)["count"] -= 3
+    c.add("connectivity", "indices-count-wrong", glb_bytes(j, b), "R24", "CONNECTIVITY_LAYOUT_INVALID",
+          note="the indices count 3T - 3")
+    j, b = C(); indices(j)["componentType"] = 5121
+    c.add("connectivity", "indices-unsigned-byte", glb_bytes(j, b), "R24", "CONNECTIVITY_LAYOUT_INVALID")
+    j, b = C(); edit_section(j, b, "header", lambda d: d[:8] + bytes([d[8] & 0xFE]) + d[9:])
+    c.add("connectivity", "header-flag-cleared", glb_bytes(j, b), "R25", "CONNECTIVITY_MISMATCH",
+          note="HEADER flags bit 0 cleared, CRC recomputed; sections.connectivity still present")
+    j, b = C(); del ext(j)["sections"]["connectivity"]
+    c.add("connectivity", "sections-connectivity-removed", glb_bytes(j, b), "R25", "CONNECTIVITY_MISMATCH",
+          note="the HEADER flags a CONNECTIVITY section, sections.connectivity is absent")
+    j, b = C(); edit_section(j, b, "connectivity", lambda d: d[:-5] + bytes([d[-5] ^ 0x10]) + d[-4:], fix_crc=False)
+    c.add("stream", "connectivity-checksum", glb_bytes(j, b), "R21", "STREAM_INVALID",
+          note="a CONNECTIVITY byte changed, CRC not recomputed: A.2-6")
+    j, b = C(); s = ext(j)["sections"]; s["connectivity"], s["basis"] = s["basis"], s["connectivity"]
+    c.add("stream", "connectivity-after-basis", glb_bytes(j, b), "R21", "STREAM_INVALID",
+          note="BASIS where CONNECTIVITY is expected: A.2-1")
 
     # --- file: unreadable files --------------------------------------------------------------
     j, b = R(); whole = glb_bytes(j, b)

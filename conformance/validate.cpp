@@ -182,6 +182,7 @@ struct Ext {
   int64_t V = 0, F = 0, K = 0, n = 0;
   double step = 0;
   int64_t sections[4] = {-1, -1, -1, -1};
+  int64_t connectivity = -1;  // sections.connectivity, -1 when absent
   std::vector<int64_t> levels;
   std::vector<int64_t> vertex_maps;  // -1: concatenation map
   std::vector<Clip> clips;
@@ -189,12 +190,38 @@ struct Ext {
   bool prims_ok = false;  // R9, R10, R11, R12 and readable indices: the triangle list exists
   bool layout_ok = false; // R14
   std::vector<std::vector<uint32_t>> maps;  // per primitive, glTF vertex -> codec vertex
-  std::vector<uint32_t> triangles;
+  std::vector<uint32_t> triangles;  // section 4's list, or the CONNECTIVITY section's once decoded
+  int64_t connectivity_indices = -1;  // with sections.connectivity: the indices accessor
 
+  // The section views in stream order: HEADER, [CONNECTIVITY,] BASIS, GROUPING, COARSE,
+  // levels[0], ...
   std::vector<int64_t> AllViews() const {
-    std::vector<int64_t> v(sections, sections + 4);
+    std::vector<int64_t> v(sections, sections + 1);
+    if (connectivity >= 0) v.push_back(connectivity);
+    v.insert(v.end(), sections + 1, sections + 4);
     v.insert(v.end(), levels.begin(), levels.end());
     return v;
+  }
+  // The `sections` key of AllViews()[i] ("header", "connectivity", "levels/0", ...).
+  std::string SectionKey(size_t i) const {
+    static const char* keys[4] = {"header", "basis", "grouping", "coarse"};
+    const size_t fixed = connectivity >= 0 ? 5 : 4;
+    if (i >= fixed) return "levels/" + std::to_string(i - fixed);
+    if (connectivity >= 0) return i == 0 ? "header" : i == 1 ? "connectivity" : keys[i - 1];
+    return keys[i];
+  }
+  // The section's name in Appendix A ("HEADER", "CONNECTIVITY", "LEVEL 2", ...).
+  std::string SectionName(size_t i) const {
+    static const char* names[4] = {"HEADER", "BASIS", "GROUPING", "COARSE"};
+    const size_t fixed = connectivity >= 0 ? 5 : 4;
+    if (i >= fixed) return "LEVEL " + std::to_string(n - int64_t(i - fixed));
+    if (connectivity >= 0) return i == 0 ? "HEADER" : i == 1 ? "CONNECTIVITY" : names[i - 1];
+    return names[i];
+  }
+  // Its name in messages ("levels[0]").
+  std::string SectionWhat(size_t i) const {
+    std::string k = SectionKey(i);
+    return k.compare(0, 7, "levels/") == 0 ? "levels[" + k.substr(7) + "]" : k;
   }
 };
 
@@ -502,6 +529,8 @@ void Validator::ParseExtension(int mesh, const J& e, Ext* x) {
   else {
     const char* names[4] = {"header", "basis", "grouping", "coarse"};
     for (int i = 0; i < 4; ++i) integer(s, sp, names[i], 0, &x->sections[i]);
+    // Optional: the CONNECTIVITY section (A.15).
+    if (Get(s, "connectivity")) integer(s, sp, "connectivity", 0, &x->connectivity);
     const J* lv = Get(s, "levels");
     if (!lv) fail(sp, "required property 'levels' is missing");
     else if (!lv->is_array()) fail(sp + "/levels", "'levels' is not an array");
@@ -561,10 +590,10 @@ void Validator::ParseExtension(int mesh, const J& e, Ext* x) {
 void Validator::CheckSections(Ext* x) {
   bool ok = true;
   const std::string sp = x->ptr + "/sections";
-  const char* names[4] = {"header", "basis", "grouping", "coarse"};
-  for (size_t i = 0; i < 4 + x->levels.size(); ++i) {
-    int64_t v = i < 4 ? x->sections[i] : x->levels[i - 4];
-    std::string ptr = i < 4 ? sp + "/" + names[i] : sp + "/levels/" + Str(int64_t(i - 4));
+  const std::vector<int64_t> all = x->AllViews();
+  for (size_t i = 0; i < all.size(); ++i) {
+    int64_t v = all[i];
+    std::string ptr = sp + "/" + x->SectionKey(i);
     Checked("R4");
     const J* bv = Elem(root_, "bufferViews", v);
     if (!bv) {
@@ -613,14 +642,12 @@ void Validator::CheckShared() {
     if (IsInt(Get(Elem(root_, "images", int64_t(i)), "bufferView"), &v))
       used.emplace(v, "images[" + Str(int64_t(i)) + "]");
   }
-  const char* names[4] = {"header", "basis", "grouping", "coarse"};
   for (Ext& x : exts_) {
     if (!x.json_ok) continue;
     std::vector<int64_t> views = x.AllViews();
     for (size_t i = 0; i < views.size(); ++i) {
-      std::string ptr = i < 4 ? x.ptr + "/sections/" + names[i]
-                              : x.ptr + "/sections/levels/" + Str(int64_t(i - 4));
-      std::string what = i < 4 ? std::string(names[i]) : "levels[" + Str(int64_t(i - 4)) + "]";
+      std::string ptr = x.ptr + "/sections/" + x.SectionKey(i);
+      std::string what = x.SectionWhat(i);
       Checked("R5");
       auto it = used.find(views[i]);
       if (it != used.end()) {
@@ -649,6 +676,17 @@ void Validator::CheckPrimitives(Ext* x) {
         "the extension has " + Str(int64_t(x->vertex_maps.size())) + " primitive entries, the mesh " +
             Str(int64_t(prims->size())) + " primitives");
     return;
+  }
+  // R24: with sections.connectivity the mesh has one primitive (spec section 4).
+  const bool conn = x->connectivity >= 0;
+  if (conn) {
+    Checked("R24");
+    if (prims->size() != 1) {
+      Add("CONNECTIVITY_LAYOUT_INVALID", mp + "/primitives",
+          "with sections.connectivity (" + x->ptr + "/sections/connectivity) the mesh must have exactly "
+          "one primitive, it has " + Str(int64_t(prims->size())));
+      return;
+    }
   }
   bool ok = true, layout = true;
   int64_t offset = 0;  // o_i of the concatenation map
@@ -718,6 +756,45 @@ void Validator::CheckPrimitives(Ext* x) {
       continue;
     }
     std::vector<uint32_t>& tri = local[p];
+    if (conn) {
+      // R24: no vertexMap, an indices accessor without data of its own, POSITION count V.
+      if (x->vertex_maps[p] >= 0) {
+        Add("CONNECTIVITY_LAYOUT_INVALID", xp + "/vertexMap",
+            "with sections.connectivity the primitive must not have a vertexMap");
+        ok = false;
+        continue;
+      }
+      int64_t ia = -1;
+      const J* acc = IsInt(Get(prim, "indices"), &ia) ? Accessor(ia) : nullptr;
+      if (!acc) {
+        Add("CONNECTIVITY_LAYOUT_INVALID", Get(prim, "indices") ? pp + "/indices" : pp,
+            "with sections.connectivity the primitive must have a valid indices accessor");
+        ok = false;
+        continue;
+      }
+      int64_t ct = 0;
+      const J* type = Get(acc, "type");
+      const bool type_ok = type && type->is_string() && type->get<std::string>() == "SCALAR" &&
+                           IsInt(Get(acc, "componentType"), &ct) &&
+                           (ct == 5125 || (ct == 5123 && x->V <= 65536));
+      if (!type_ok || Get(acc, "bufferView") || Get(acc, "sparse") || AccessorCount(acc) < 0) {
+        Add("CONNECTIVITY_LAYOUT_INVALID", pp + "/indices",
+            "with sections.connectivity indices accessors[" + Str(ia) + "] must be SCALAR UNSIGNED_INT (or "
+            "UNSIGNED_SHORT when vertexCount <= 65536) with neither bufferView nor sparse");
+        ok = false;
+        continue;
+      }
+      if (n_p != x->V) {
+        Add("CONNECTIVITY_LAYOUT_INVALID", pp + "/attributes/POSITION",
+            "with sections.connectivity the POSITION count " + Str(n_p) + " must equal vertexCount " + Str(x->V));
+        ok = false;
+        continue;
+      }
+      // Its count (3T) is checked against the HEADER in CheckStream.
+      x->connectivity_indices = ia;
+      for (int64_t i = 0; i < n_p; ++i) x->maps[p].push_back(uint32_t(i));
+      continue;
+    }
     if (const J* ij = Get(prim, "indices")) {
       int64_t ia = -1;
       AccessorData d;
@@ -813,7 +890,7 @@ void Validator::CheckPrimitives(Ext* x) {
   }
   x->layout_ok = layout;
   x->prims_ok = ok;
-  if (!ok) return;
+  if (!ok || conn) return;  // with connectivity the triangles come from the stream
   // Section 4: the codec's triangle list, degenerate welded triangles dropped.
   for (size_t p = 0; p < local.size(); ++p) {
     const std::vector<uint32_t>& map = x->maps[p];
@@ -973,6 +1050,8 @@ void Validator::CheckFallbackDeclared(const Ext& x) {
     const J* prim = &(*prims)[p];
     int64_t a;
     if (IsInt(Get(Get(prim, "attributes"), "POSITION"), &a)) decoded.push_back(a);
+    // With sections.connectivity the indices are decoded too (spec section 4).
+    if (x.connectivity >= 0 && IsInt(Get(prim, "indices"), &a)) decoded.push_back(a);
     const J* tg = Get(prim, "targets");
     for (size_t t = 0; tg && tg->is_array() && t < tg->size(); ++t)
       if (IsInt(Get(&(*tg)[t], "POSITION"), &a)) decoded.push_back(a);
@@ -1004,9 +1083,8 @@ struct DecoderDeleter {
   void operator()(mpk_decoder* d) const { mpk_decoder_destroy(d); }
 };
 
-// R7, R8, R13, R21, R22, R23.
+// R7, R8, R13, R21, R22, R23, R24 (the index count), R25.
 void Validator::CheckStream(Ext* x) {
-  const char* names[4] = {"HEADER", "BASIS", "GROUPING", "COARSE"};
   std::vector<int64_t> views = x->AllViews();
   std::vector<std::pair<const uint8_t*, size_t>> bytes(views.size());
   for (size_t i = 0; i < views.size(); ++i) {
@@ -1014,13 +1092,9 @@ void Validator::CheckStream(Ext* x) {
     if (!ViewBytes(views[i], &bytes[i].first, &bytes[i].second, &error)) return;  // R4 reported it
   }
   auto section_name = [&](size_t i) {
-    std::string s = i < 4 ? names[i] : "LEVEL " + Str(x->n - int64_t(i - 4));
-    return s + " section (bufferViews[" + Str(views[i]) + "])";
+    return x->SectionName(i) + " section (bufferViews[" + Str(views[i]) + "])";
   };
-  auto section_ptr = [&](size_t i) {
-    static const char* keys[4] = {"header", "basis", "grouping", "coarse"};
-    return x->ptr + "/sections/" + (i < 4 ? std::string(keys[i]) : "levels/" + Str(int64_t(i - 4)));
-  };
+  auto section_ptr = [&](size_t i) { return x->ptr + "/sections/" + x->SectionKey(i); };
   Checked("R21");
   mpk_info info;
   mpk_result r = mpk_read_header(bytes[0].first, bytes[0].second, &info);
@@ -1047,22 +1121,48 @@ void Validator::CheckStream(Ext* x) {
   if (!(std::fabs(step32 - header_step) <= 1e-6 * std::fabs(header_step)))
     Add("STEP_MISMATCH", x->ptr + "/quantizationStep",
         "quantizationStep " + Num(x->step) + " differs from the HEADER's step " + Num(header_step));
-  if (!header_ok || !x->prims_ok || !x->views_ok) return;
-  Checked("R13");
-  if (x->triangles.size() != 3 * size_t(info.triangle_count)) {
-    Add("TRIANGLE_COUNT_MISMATCH", x->ptr,
-        "the primitives give " + Str(int64_t(x->triangles.size() / 3)) +
-            " triangles (degenerate welded triangles dropped), the HEADER's T is " +
-            Str(info.triangle_count));
-    return;
+  // R25: sections.connectivity and the HEADER's connectivity flag (A.3, A.15) agree.
+  const bool conn = x->connectivity >= 0;
+  if (conn || info.has_connectivity) {
+    Checked("R25");
+    if (conn != (info.has_connectivity != 0)) {
+      Add("CONNECTIVITY_MISMATCH", conn ? x->ptr + "/sections/connectivity" : x->ptr + "/sections",
+          conn ? "sections.connectivity is present, but the HEADER (" + section_name(0) +
+                     ") has no connectivity flag (flags bit 0)"
+               : "the HEADER (" + section_name(0) +
+                     ") flags a CONNECTIVITY section (flags bit 0), but sections.connectivity is absent");
+      return;
+    }
   }
-  // R21: decode every section through the C API.
+  if (!header_ok || !x->prims_ok || !x->views_ok) return;
+  if (conn) {
+    // R24: the indices accessor holds the CONNECTIVITY triangle list, 3T indices.
+    const int64_t count = AccessorCount(Accessor(x->connectivity_indices));
+    if (count != 3 * int64_t(info.triangle_count)) {
+      Add("CONNECTIVITY_LAYOUT_INVALID", "/meshes/" + Str(x->mesh) + "/primitives/0/indices",
+          "with sections.connectivity indices accessors[" + Str(x->connectivity_indices) + "] has count " +
+              Str(count) + ", 3T = " + Str(3 * int64_t(info.triangle_count)) + " (HEADER)");
+      return;
+    }
+  } else {
+    Checked("R13");
+    if (x->triangles.size() != 3 * size_t(info.triangle_count)) {
+      Add("TRIANGLE_COUNT_MISMATCH", x->ptr,
+          "the primitives give " + Str(int64_t(x->triangles.size() / 3)) +
+              " triangles (degenerate welded triangles dropped), the HEADER's T is " +
+              Str(info.triangle_count));
+      return;
+    }
+  }
+  // R21: decode every section through the C API; with a CONNECTIVITY section the decoder gets
+  // no triangles (it decodes them from that section, the next one).
   mpk_decoder* raw = nullptr;
-  r = mpk_decoder_create(bytes[0].first, bytes[0].second, x->triangles.data(), x->triangles.size(), &raw);
+  r = mpk_decoder_create(bytes[0].first, bytes[0].second, conn ? nullptr : x->triangles.data(),
+                         conn ? 0 : x->triangles.size(), &raw);
   std::unique_ptr<mpk_decoder, DecoderDeleter> dec(raw);
   if (r != MPK_OK) {
     Add("STREAM_INVALID", section_ptr(0),
-        section_name(0) + " with the triangle list of section 4: " + ResultName(r) + ": " +
+        section_name(0) + (conn ? "" : " with the triangle list of section 4") + ": " + ResultName(r) + ": " +
             mpk_result_string(r));
     return;
   }
@@ -1073,6 +1173,21 @@ void Validator::CheckStream(Ext* x) {
       Add("STREAM_INVALID", section_ptr(i),
           section_name(i) + ": " + ResultName(r) + ": " + (detail.empty() ? mpk_result_string(r) : detail));
       return;
+    }
+    if (conn && i == 1) {
+      // The triangle list the CONNECTIVITY section carries (the indices accessor's content).
+      size_t count = 0;
+      r = mpk_decoder_get_indices(dec.get(), nullptr, 0, &count);
+      if (r == MPK_OK && count == size_t(info.triangle_count)) {
+        x->triangles.assign(3 * count, 0);
+        r = mpk_decoder_get_indices(dec.get(), x->triangles.data(), count, &count);
+      }
+      if (r != MPK_OK || count != size_t(info.triangle_count)) {
+        Add("STREAM_INVALID", section_ptr(i),
+            section_name(i) + ": the decoder gives " + Str(int64_t(count)) + " triangles (" + ResultName(r) +
+                "), the HEADER's T is " + Str(info.triangle_count));
+        return;
+      }
     }
   }
   // The decoded data (section 2), computed in f64 from the decoder's m, B_k, s and q.

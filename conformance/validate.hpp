@@ -1,6 +1,6 @@
 // morphpack-validate: the EXT_morph_pca_compression validator (issue 4).
 //
-// Checks a .glb / .gltf against every validity rule of spec/README.md section 6 (R1 .. R23),
+// Checks a .glb / .gltf against every validity rule of spec/README.md section 6 (R1 .. R25),
 // decodes every stream through the decoder's C API (lib/include/morphpack/morphpack.h) and
 // compares the decoded data with the accessors. Core glTF checks come from the Khronos
 // glTF-Validator (run through node, tools/validate.js), whose messages are merged into the
@@ -20,7 +20,7 @@ namespace mpvalidate {
 
 enum Severity { kError = 0, kWarning = 1, kInfo = 2, kHint = 3 };
 
-// One entry of the code table. `rule` is "R1" .. "R23" for the codes of spec/README.md
+// One entry of the code table. `rule` is "R1" .. "R25" for the codes of spec/README.md
 // section 6, or empty for the validator's own codes (unreadable file, Khronos validator).
 struct CodeInfo {
   const char* code;

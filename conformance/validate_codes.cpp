@@ -70,6 +70,14 @@ const std::vector<CodeInfo>& Codes() {
       {"FALLBACK_MISMATCH", kError, "R23",
        "An accessor of the decoded form with a bufferView does not hold the decoded form "
        "(targets exactly, base positions and weights within the tolerance of section 10)."},
+      {"CONNECTIVITY_LAYOUT_INVALID", kError, "R24",
+       "With sections.connectivity, the mesh does not have exactly one primitive, the primitive "
+       "has a vertexMap, its POSITION count is not vertexCount, or its indices accessor is "
+       "missing, not SCALAR UNSIGNED_INT (UNSIGNED_SHORT when vertexCount <= 65536), has a "
+       "bufferView or sparse, or its count is not 3T."},
+      {"CONNECTIVITY_MISMATCH", kError, "R25",
+       "sections.connectivity is present but the HEADER lacks the connectivity flag (flags bit "
+       "0), or the flag is set but sections.connectivity is absent."},
       // The validator's own codes (no rule of the spec).
       {"FILE_INVALID", kError, "",
        "The file cannot be read or parsed: not JSON, not a valid GLB container, nested too "

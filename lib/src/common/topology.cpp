@@ -387,30 +387,28 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
     return !decoded[x] && in_set[x] && key_of(x) == k;
   };
 
-  auto refresh = [&](uint32_t x, bool next_to_decoded) {
-    if (decoded[x]) return;
-    if (fans.size(x) > kMaxGateFan) {
-      // A hub (spec A.7.1): its gate is not recounted on every neighbour's decoding, which
-      // would cost O(D^2); once a neighbour is decoded it waits, at the lowest priority,
-      // until nothing else is left.
-      if (!in_set[x] && next_to_decoded) {
-        gates[x] = Gate{0, 0};
-        in_set[x] = 1;
-        candidates.push(key_of(x));
-      }
-      return;
-    }
-    const Gate old = gates[x];
-    gates[x] = Evaluate(mesh, fans, edges, decoded, x, nullptr, nullptr, nullptr);
-    const bool was = in_set[x] != 0;
-    in_set[x] = gates[x].triangles > 0;
-    if (in_set[x] && (!was || old.parallelograms != gates[x].parallelograms || old.triangles != gates[x].triangles)) {
-      candidates.push(key_of(x));
-    }
-  };
   // Decoding u changes the gates of its neighbours (u as a or b: their gate triangles), and,
   // when an edge opposite u gets its first partner, of the vertices opposite that edge (u as
-  // c). Each edge gets its first partner once, so the whole traversal is O(T log V).
+  // c). The counts are kept incrementally, each equal at every moment to what Evaluate would
+  // count: a triangle (u, y, z) becomes a gate triangle of z when u and y are both decoded,
+  // with a parallelogram when its edge (u, y) has a partner; an edge (y, z) getting its first
+  // partner adds a parallelogram to every gate triangle on it. Each triangle and each edge is
+  // visited a bounded number of times, so the whole traversal is O(T log V).
+  std::vector<uint32_t> stamp(n, kNoVertex);
+  uint32_t round = 0;
+  auto changed = [&](uint32_t x) {
+    if (stamp[x] != round) {
+      stamp[x] = round;
+      far.push_back(x);
+    }
+  };
+  auto gate_formed = [&](uint32_t x, uint32_t t, int corner) {
+    if (fans.size(x) > kMaxGateFan) return;  // a hub's gate is not counted (spec A.7.1)
+    gates[x].triangles++;
+    const uint32_t e = edges.Opposite(t, corner);
+    if (e != kNoVertex && edges.partner[e] != kNoVertex) gates[x].parallelograms++;
+    changed(x);
+  };
   auto decode = [&](uint32_t u, CoarsePredictor p, std::initializer_list<uint32_t> refs) {
     CoarseStep s{u, p, uint32_t(order.refs.size()), 0};
     for (uint32_t r : refs) {
@@ -423,25 +421,42 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
     in_set[u] = 0;
     touched.clear();
     far.clear();
+    ++round;
     for (const uint32_t* it = fans.begin(u); it != fans.end(u); ++it) {
       const uint32_t t = *it;
       const Triangle& tri = mesh.triangle(t);
       for (uint32_t v : tri) touched.push_back(v);
       if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
-      int at = tri[0] == u ? 0 : (tri[1] == u ? 1 : 2);
+      const int at = tri[0] == u ? 0 : (tri[1] == u ? 1 : 2);
+      const int cy = (at + 1) % 3, cz = (at + 2) % 3;
+      const uint32_t y = tri[size_t(cy)], z = tri[size_t(cz)];
+      if (decoded[y] && !decoded[z]) gate_formed(z, t, cz);
+      if (decoded[z] && !decoded[y]) gate_formed(y, t, cy);
       const uint32_t e = edges.Opposite(t, at);
       if (e == kNoVertex) continue;
-      if (edges.partner[e] == kNoVertex) {
-        for (uint32_t i = edges.offsets[e]; i < edges.offsets[e + 1]; ++i) far.push_back(edges.opposite[i]);
+      if (edges.partner[e] == kNoVertex && decoded[y] && decoded[z]) {
+        for (uint32_t i = edges.offsets[e]; i < edges.offsets[e + 1]; ++i) {
+          const uint32_t w = edges.opposite[i];
+          if (decoded[w] || fans.size(w) > kMaxGateFan) continue;
+          gates[w].parallelograms++;
+          changed(w);
+        }
       }
       if (t < edges.partner[e]) edges.partner[e] = t;
     }
-    std::sort(touched.begin(), touched.end());
-    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    for (uint32_t v : touched) refresh(v, true);
-    std::sort(far.begin(), far.end());
-    far.erase(std::unique(far.begin(), far.end()), far.end());
-    for (uint32_t v : far) refresh(v, false);
+    for (uint32_t x : far) {
+      if (decoded[x]) continue;
+      in_set[x] = gates[x].triangles > 0;
+      if (in_set[x]) candidates.push(key_of(x));
+    }
+    // Hubs enter, at the lowest priority, once a neighbour is decoded.
+    for (uint32_t v : touched) {
+      if (!decoded[v] && !in_set[v] && fans.size(v) > kMaxGateFan) {
+        gates[v] = Gate{0, 0};
+        in_set[v] = 1;
+        candidates.push(key_of(v));
+      }
+    }
   };
   auto next_candidate = [&]() -> uint32_t {
     while (!candidates.empty() && !current(candidates.top())) candidates.pop();
