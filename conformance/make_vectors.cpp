@@ -32,6 +32,7 @@ struct Case {
   double step;
   int levels;
   const char* what;
+  bool connectivity = false;  // bitstream 1.1: the triangles in a CONNECTIVITY section (A.15)
 };
 
 const Case kCases[] = {
@@ -41,6 +42,10 @@ const Case kCases[] = {
      "three components, parallelogram prediction only"},
     {"nonmanifold-4-levels", SampleShape::kNonManifold, 10, 12, 4, 0.004, 4,
      "shared vertex and a three-triangle edge, four levels"},
+    {"blob-3-levels-connectivity", SampleShape::kBlob, 12, 16, 6, 0.002, 3,
+     "version 1.1: closed surface, three levels, triangles in the CONNECTIVITY section", true},
+    {"nonmanifold-4-levels-connectivity", SampleShape::kNonManifold, 10, 12, 4, 0.004, 4,
+     "version 1.1: shared vertex and a three-triangle edge, four levels, CONNECTIVITY section", true},
 };
 
 bool WriteFile(const std::string& path, const void* data, size_t size) {
@@ -65,6 +70,7 @@ int main(int argc, char** argv) {
     o.basis_count = c.basis;
     o.step = c.step;
     o.max_levels = c.levels;
+    o.connectivity_in_stream = c.connectivity;
     EncodeResult r;
     Status st = Encode(mesh, o, &r);
     if (!st.ok()) {
@@ -94,7 +100,14 @@ int main(int argc, char** argv) {
     }
     j << "],\n  \"quantized\": \"" << c.name << ".q.bin\",\n  \"positions\": \"" << c.name << ".pos.bin\",\n"
       << "  \"positionFrames\": [0, " << e.frame_count - 1 << "],\n"
-      << "  \"positionTolerance\": " << e.position_tolerance << "\n}\n";
+      << "  \"positionTolerance\": " << e.position_tolerance;
+    if (c.connectivity) {
+      // The decoded CONNECTIVITY triangle list, so that a decoder can check that part alone.
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(Fnv1a64(e.triangles)));
+      j << ",\n  \"triangleCount\": " << e.triangles.size() / 3 << ",\n  \"trianglesHashFnv1a64\": \"" << buf << "\"";
+    }
+    j << "\n}\n";
     if (!ok || !j) {
       std::fprintf(stderr, "make_vectors: cannot write %s.*\n", base.c_str());
       return 1;

@@ -69,6 +69,12 @@ TEST(ConformanceVectors, EveryVectorDecodesBitExactAtEveryLevelPrefix) {
     double worst = 0;
     for (size_t i = 0; i < expected.size(); ++i) worst = std::max(worst, double(std::fabs(expected[i] - e.positions[i])));
     EXPECT_LE(worst, e.position_tolerance);
+    // Version 1.1 vectors: the decoded CONNECTIVITY triangle list (u32 little-endian).
+    const std::string tfield = "\"trianglesHashFnv1a64\": \"";
+    const size_t t = json.find(tfield);
+    if (t != std::string::npos) {
+      EXPECT_EQ(Fnv1a64(e.triangles), std::stoull(json.substr(t + tfield.size(), 16), nullptr, 16));
+    }
   }
 }
 
@@ -77,5 +83,5 @@ TEST(ConformanceVectors, TheHashDistinguishesOneChangedCoefficient) {
   auto b = a;
   b[3] = 1;
   EXPECT_NE(Fnv1a64(a), Fnv1a64(b));
-  EXPECT_EQ(Fnv1a64({}), 0xcbf29ce484222325ull);
+  EXPECT_EQ(Fnv1a64(std::vector<int32_t>{}), 0xcbf29ce484222325ull);
 }
