@@ -22,8 +22,9 @@
 //   peer_tool eval-frames SEQ_DIR CANDIDATE_DIR [--surface] [--match]
 //        plain comparison of two frame folders (optionally with vertex matching)
 //   peer_tool mpk SEQ_DIR [--kg E]... [--levels N] [--surface] [--reps N]
-//        morphpack through the library: stream bytes, decode time to basis + coefficients and
-//        to positions, errors
+//        morphpack through the library, encoded as pack --required ships it (CONNECTIVITY
+//        section): stream bytes, decode time (connectivity included) to basis + coefficients
+//        and to positions, errors
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -1149,6 +1150,9 @@ int CmdMpk(const Args& a) {
     EncoderOptions o;
     o.target_kg = kg;
     o.max_levels = levels;
+    // As `pack --required` ships it: the triangles in the CONNECTIVITY section, so the timed
+    // decode below includes decoding them (spec A.15).
+    o.connectivity_in_stream = true;
     EncodeResult res;
     double t0 = Now();
     Check(Encode(mesh, o, &res), "encode");
@@ -1157,8 +1161,7 @@ int CmdMpk(const Args& a) {
     std::vector<float> mean(3 * size_t(F)), basis(mean.size() * K), coef(size_t(V) * K), pos(size_t(V) * 3);
     auto decode = [&](bool positions) {
       mpk_decoder* dec = nullptr;
-      if (mpk_decoder_create(res.sections[0].bytes.data(), res.sections[0].bytes.size(), mesh.triangles.data(),
-                             mesh.triangles.size(), &dec) != MPK_OK)
+      if (mpk_decoder_create(res.sections[0].bytes.data(), res.sections[0].bytes.size(), nullptr, 0, &dec) != MPK_OK)
         Die("mpk_decoder_create failed");
       for (size_t i = 1; i < res.sections.size(); ++i)
         if (mpk_decoder_add_section(dec, res.sections[i].bytes.data(), res.sections[i].bytes.size()) != MPK_OK)
@@ -1181,17 +1184,25 @@ int CmdMpk(const Args& a) {
       t_pos.push_back(Now() - t1);
     }
     DynamicMesh decoded;
-    Check(DecodeSections(res.sections, mesh.triangles, mesh.vertex_count, &decoded), "decode");
-    json j = ErrorJson(mesh, decoded);
-    const size_t stream = res.stats.total_bytes();
+    Check(DecodeSections(res.sections, {}, mesh.vertex_count, &decoded), "decode");
+    // The decoded vertices are in the stream's order: compare with the source in that order.
+    DynamicMesh source = mesh;
+    source.triangles = res.triangles;
+    for (uint32_t f = 0; f < F; ++f)
+      for (uint32_t v = 0; v < V; ++v)
+        for (int c = 0; c < 3; ++c) source.frame(f)[3 * size_t(res.vertex_order[v]) + size_t(c)] = mesh.frame(f)[3 * size_t(v) + size_t(c)];
+    json j = ErrorJson(source, decoded);
+    const size_t own_conn = res.stats.connectivity_bytes;
+    const size_t stream = res.stats.total_bytes() - own_conn;  // codec sections without CONNECTIVITY
     const size_t container = PackContainer(mesh, res).size();
     j["method"] = levels == 0 ? "morphpack-levels0" : "morphpack";
     j["target_kg"] = kg;
     j["levels_option"] = levels;
     j["stream_bytes"] = stream;
     j["bpfv"] = 8.0 * double(stream) / fv;
-    j["conn_bytes"] = conn;
-    j["bpfv_with_conn"] = 8.0 * double(stream + size_t(std::max(conn, 0L))) / fv;
+    j["conn_bytes"] = own_conn;      // the CONNECTIVITY section
+    j["draco_conn_bytes"] = conn;    // Draco's edgebreaker on the same triangles, for reference
+    j["bpfv_with_conn"] = 8.0 * double(stream + own_conn) / fv;
     j["container_bytes"] = container;
     j["bpfv_container"] = 8.0 * double(container) / fv;
     j["basis_count"] = K;

@@ -23,7 +23,7 @@ PEERS = ["gltfpack", "draco"]
 STYLE = {
     "morphpack-glb": dict(color="#d62728", marker="o", ls="-", label="morphpack pack (whole .glb, --required)"),
     "morphpack-glb-levels0": dict(color="#d62728", marker="s", ls="none", mfc="none", label="morphpack pack --levels 0"),
-    "morphpack-conn": dict(color="#ff7f0e", marker="o", ls="-", label="morphpack stream + connectivity (edgebreaker bytes)"),
+    "morphpack-conn": dict(color="#ff7f0e", marker="o", ls="-", label="morphpack stream + CONNECTIVITY section"),
     "morphpack-stream": dict(color="#ff7f0e", marker=".", ls=":", label="morphpack stream only"),
     "morphpack-stream-levels0": dict(color="#ff7f0e", marker="s", ls="none", mfc="none", label="morphpack stream, --levels 0 (library)"),
     "gltfpack": dict(color="#1f77b4", marker="^", ls="-", label="gltfpack -cc -vp N (whole .glb)"),
@@ -234,15 +234,16 @@ def main():
                  ",".join(map(str, meta.get("qp", []))), ", ".join(map(str, meta.get("kg_targets", []))),
                  "`%s`" % meta["morphpack_cli"] if meta.get("morphpack_cli") else
                  "**not built at the time of this run** (the whole-file .glb rows are missing; morphpack's figures below "
-                 "are its stream through the library, with and without Draco's edgebreaker connectivity bytes)"))
+                 "are its stream through the library, with and without its CONNECTIVITY section)"))
     L.append("")
     L.append("## How it measures")
     L.append("")
     L.append("- **Rate** is bpfv = 8 x bytes / (F x V) of what a user ships: the .glb for gltfpack and `morphpack pack "
              "--required`; the sum of every frame's .drc for Draco; zstd -19 of the float32 frames plus the uint32 "
              "triangle list for the lossless reference. For morphpack through the library, *stream* is the "
-             "EXT_morph_pca_compression sections alone and *stream + connectivity* adds the bytes Draco's edgebreaker "
-             "(level 10) spends on the triangle list (the paper's count). V is the vertex count of the frames (for the "
+             "EXT_morph_pca_compression sections alone and *stream + connectivity* adds the CONNECTIVITY section that "
+             "carries the triangle list (spec A.15; the paper counts Draco's edgebreaker bytes there, which are about the "
+             "same: 1 276 against 1 294 bytes on chickenCrossing). V is the vertex count of the frames (for the "
              "glTF samples: the glTF vertices, before welding).")
     L.append("- **Error**: every output is decoded back to frames in the original vertex order and compared with the "
              "original by morphpack's `CompareSequences` (the code behind `morphpack eval`): KG error (consensus "

@@ -265,7 +265,10 @@ class Bench:
                    "target_kg": kg, "bytes": size,
                    # bpfv over the same V as the peers (glTF vertices = the prepared frames' vertices)
                    "bpfv": 8.0 * size / (frames * gltf_v) if frames and gltf_v else None,
-                   "bpfv_welded": pj.get("bpfv"), "stream_bytes": sum(m["streamBytes"] for m in pj["meshes"]),
+                   "bpfv_welded": pj.get("bpfv"),
+                   # codec sections without CONNECTIVITY; own_conn_bytes: the CONNECTIVITY section
+                   "stream_bytes": sum(m["streamBytes"] - m.get("connectivityBytes", 0) for m in pj["meshes"]),
+                   "own_conn_bytes": sum(m.get("connectivityBytes", 0) for m in pj["meshes"]),
                    "kg": m0.get("kgError"), "max_error": m0.get("maxError"), "rms_surface": m0.get("rmsSurface"),
                    "eval_meshes": len(ms), "encode_s": wall, "encode_peak_mib": rss, "vertices": gltf_v, "frames": frames,
                    "welded_vertices": sum(m["weldedVertices"] for m in pj["meshes"]),
@@ -275,7 +278,9 @@ class Bench:
                 fvg = frames * gltf_v
                 rec["bpfv_stream"] = 8.0 * rec["stream_bytes"] / fvg
                 conn = self.conn.get(seq)
-                if conn is not None and conn >= 0 and not src_gltf:
+                if rec["own_conn_bytes"] > 0:
+                    rec["bpfv_stream_conn"] = 8.0 * (rec["stream_bytes"] + rec["own_conn_bytes"]) / fvg
+                elif conn is not None and conn >= 0 and not src_gltf:
                     rec["bpfv_stream_conn"] = 8.0 * (rec["stream_bytes"] + conn) / fvg
             if len(ms) > 1:
                 rec["kg_per_mesh"] = [m.get("kgError") for m in ms]

@@ -343,7 +343,8 @@ int CmdPack(int argc, char** argv) {
       m["step"] = mr.stats.step;
       m["kgError"] = mr.stats.kg_error;
       m["maxError"] = mr.stats.max_error;
-      m["streamBytes"] = mr.stats.total_bytes();
+      m["streamBytes"] = mr.stats.total_bytes();  // CONNECTIVITY included when written
+      m["connectivityBytes"] = mr.stats.connectivity_bytes;
       m["streamBpfv"] = Bpfv(mr.stats.total_bytes(), double(mr.frames) * mr.welded_vertices);
       ms.push_back(m);
     }
