@@ -697,8 +697,14 @@ int CmdEval(int argc, char** argv) {
     // the triangles differ as given but agree under that order, compare in that order.
     bool reordered = false;
     if (ref[i].mesh.triangles != cand[i].mesh.triangles && ref[i].mesh.vertex_count == cand[i].mesh.vertex_count) {
+      // The packer gives the coder the triangles without degenerate ones (spec section 4).
+      morphpack::DynamicMesh coded;
+      coded.vertex_count = ref[i].mesh.vertex_count;
+      const std::vector<uint32_t>& rt = ref[i].mesh.triangles;
+      for (size_t t = 0; t + 2 < rt.size(); t += 3)
+        if (rt[t] != rt[t + 1] && rt[t + 1] != rt[t + 2] && rt[t] != rt[t + 2]) coded.triangles.insert(coded.triangles.end(), {rt[t], rt[t + 1], rt[t + 2]});
       std::vector<uint32_t> order, tris;
-      if (morphpack::StreamVertexOrder(ref[i].mesh, &order, &tris).ok() && tris == cand[i].mesh.triangles) {
+      if (morphpack::StreamVertexOrder(coded, &order, &tris).ok() && tris == cand[i].mesh.triangles) {
         morphpack::DynamicMesh back = cand[i].mesh;
         const uint32_t V = back.vertex_count;
         for (uint32_t f = 0; f < back.frame_count; ++f)

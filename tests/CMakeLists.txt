@@ -55,7 +55,8 @@ if(NOT MORPHPACK_FUZZ)
   set(_fuzz_dir ${PROJECT_SOURCE_DIR}/fuzz)
   add_executable(fuzz_replay ${_fuzz_dir}/replay/replay_main.cpp ${_fuzz_dir}/replay/replay_container.cpp
                  ${_fuzz_dir}/replay/replay_sections.cpp ${_fuzz_dir}/replay/replay_obj_off.cpp
-                 ${_fuzz_dir}/replay/replay_roundtrip.cpp)
+                 ${_fuzz_dir}/replay/replay_roundtrip.cpp
+                 ${_fuzz_dir}/replay/replay_connectivity.cpp)
   target_link_libraries(fuzz_replay PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
   target_include_directories(fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${_fuzz_dir})
   target_compile_options(fuzz_replay PRIVATE ${MORPHPACK_WARNINGS})

@@ -236,6 +236,17 @@ TEST_F(GltfTools, RequiredCarriesTheTrianglesInTheStream) {
   ExpectValid(P("u.glb"));
   json eu = ToolJson("eval " + Quote(P("src")) + " " + Quote(P("u.glb")));
   EXPECT_NEAR(eu["meshes"][0]["kgError"].get<double>(), er["meshes"][0]["kgError"].get<double>(), 1e-6);
+  // A degenerate face in every frame: left out of the stream's triangles (spec section 4);
+  // eval still lines the vertices up.
+  for (auto& e : fs::directory_iterator(P("src")))
+    if (e.path().extension() == ".obj") {
+      std::ofstream f(e.path(), std::ios::app);
+      f << "f 1 1 2\n";
+    }
+  json dq = ToolJson("pack --quiet --required " + Quote(P("src")) + " -o " + Quote(P("d.glb")));
+  json ed = ToolJson("eval " + Quote(P("src")) + " " + Quote(P("d.glb")));
+  EXPECT_EQ(ed["meshes"][0]["vertexOrder"], "stream");
+  EXPECT_NEAR(ed["meshes"][0]["kgError"].get<double>(), dq["meshes"][0]["kgError"].get<double>(), 1e-3);
 }
 
 TEST_F(GltfTools, UnpackToObjFramesKeepsVertexOrder) {
