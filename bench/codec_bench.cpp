@@ -49,7 +49,7 @@ void TraceProgress(double, const char* phase, void* user) {
 int Usage() {
   std::fprintf(stderr,
                "usage: codec_bench [--kg E]... [--max-error D] [--frames A:B] [--levels N] [--fixed K:STEP]\n"
-               "                   [--offset R] [--basis-scale G] [--surface] SEQUENCE_DIR...\n");
+               "                   [--offset R] [--rdo L] [--basis-scale G] [--surface] SEQUENCE_DIR...\n");
   return 2;
 }
 
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   uint32_t fixed_k = 0;
   double fixed_step = 0, max_error = 0;
   bool surface = false;
-  double offset = EncoderOptions{}.rounding_offset, basis_scale = 1.0;
+  double offset = EncoderOptions{}.rounding_offset, basis_scale = 1.0, rdo = EncoderOptions{}.rdo_lambda;
   bool trace = false;
   double queue = EncoderOptions{}.queue_fraction;
   Trace tracer;
@@ -81,6 +81,8 @@ int main(int argc, char** argv) {
       if (std::sscanf(argv[++i], "%u:%lf", &fixed_k, &fixed_step) != 2) return Usage();
     } else if (a == "--offset" && i + 1 < argc) {
       offset = std::atof(argv[++i]);
+    } else if (a == "--rdo" && i + 1 < argc) {
+      rdo = std::atof(argv[++i]);
     } else if (a == "--basis-scale" && i + 1 < argc) {
       basis_scale = std::atof(argv[++i]);
     } else if (a == "--queue" && i + 1 < argc) {
@@ -138,6 +140,7 @@ int main(int argc, char** argv) {
     }
     for (EncoderOptions& o : runs) {
       o.rounding_offset = offset;
+      o.rdo_lambda = rdo;
       o.basis_step_scale = basis_scale;
       o.queue_fraction = queue;
       if (trace) {

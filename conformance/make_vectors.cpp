@@ -71,6 +71,8 @@ int main(int argc, char** argv) {
     o.step = c.step;
     o.max_levels = c.levels;
     o.connectivity_in_stream = c.connectivity;
+    // The committed vectors were made with the dead-zone quantizer; keep them reproducible.
+    o.rdo_lambda = 0.0;
     EncodeResult r;
     Status st = Encode(mesh, o, &r);
     if (!st.ok()) {

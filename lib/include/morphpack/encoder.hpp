@@ -36,6 +36,10 @@ struct EncoderOptions {
   // Quantizer tuning (docs/codec-results.md gives the measurements behind the defaults).
   double basis_step_scale = 1.0;  // basis step = scale * step / sqrt(energy of the vector)
   double rounding_offset = 0.4;   // residual r -> sign(r) floor(|r| + offset); 0.5 = rounding
+  // > 0: rate-distortion quantization instead of the dead zone: each residual is rounded or
+  // moved one step toward zero, whichever costs less in (error / step)^2 + rdo_lambda * bits
+  // under the live context model. 0: the dead-zone rounding above.
+  double rdo_lambda = 0.1;       // measured in docs/codec-results.md ("Rate-distortion quantization")
 
   // Bytes a container spends per basis vector outside the stream (glTF: three target
   // accessors per primitive in the JSON). Added to the size the search minimises, so that

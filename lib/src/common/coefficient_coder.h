@@ -54,6 +54,13 @@ class CoefficientModel {
               int ref_count);
   bool Decode(RangeDecoder* dec, int kind, int32_t* residual, const int32_t* const* refs,
               int ref_count);
+  // Encoder only: rate-distortion quantization. For each k in turn, the residual is the
+  // rounding of target[k] or that value moved one step toward zero, whichever minimises
+  // (target - r)^2 + lambda * bits(r) under the context model's current state; it is kept
+  // within [lo[k], hi[k]] (the decoder's coefficient bound, spec A.8), written to residual[k]
+  // and coded. lambda = 0 is plain rounding.
+  void EncodeRdo(RangeEncoder* enc, int kind, const double* target, const int64_t* lo, const int64_t* hi,
+                 double lambda, int32_t* residual, const int32_t* const* refs, int ref_count);
 
   static constexpr int kBuckets = 16;
 

@@ -55,8 +55,17 @@ struct Candidates {
 // old ids, the decoder the new ones): the machine's behaviour depends only on equality of ids.
 class GateMachine {
  public:
+  // The per-vertex lists cover vertices 0..Reach()-1. The encoder reaches all vertices at
+  // once; the decoder (which meets its vertices in index order) extends them one vertex at a
+  // time, so that its memory follows what the payload decodes, not the counts it is given.
   explicit GateMachine(uint32_t vertex_count)
       : out_head_(vertex_count, kNil), in_head_(vertex_count, kNil) {}
+
+  uint32_t Reach() const { return uint32_t(out_head_.size()); }
+  void ReachOneMore() {
+    out_head_.push_back(kNil);
+    in_head_.push_back(kNil);
+  }
 
   // Pops gates until an open one; false when the stack is empty (spec 4.1: then a seed).
   bool PopOpen(uint32_t* g) {
@@ -360,14 +369,24 @@ bool DecodeConnectivity(const uint8_t* data, size_t size, uint32_t vertex_count,
   RangeDecoder dec(data ? data : &kEmpty, size);
   const uint32_t V = vertex_count;
   const uint32_t T = triangle_count;
-  triangles->resize(size_t(T) * 3);
-  uint32_t* outp = triangles->data();
+  // Memory follows what the payload actually decodes, not the counts of the HEADER: a short,
+  // truncated or corrupt payload claiming 2^25 triangles and 2^24 vertices must fail before
+  // allocating for them (threat model: a few hundred bytes took 0.7 s and 475 MB under ASan
+  // when the whole output and the per-vertex lists were allocated up front; fuzz/README.md
+  // F5). The output grows by doubling; the gate lists by one vertex per new vertex.
+  triangles->reserve(std::min<size_t>(size_t(T), 1024 + 64 * size) * 3);
   uint32_t next_index = 0;
   uint32_t count = 0;
   int prev = kPrevSeed;
   int prev_found = 1;
   Models m;
-  GateMachine machine(V);
+  GateMachine machine(0);
+  auto emit = [&](uint32_t x, uint32_t y, uint32_t z) {
+    triangles->push_back(x);
+    triangles->push_back(y);
+    triangles->push_back(z);
+    ++count;
+  };
 
   auto cut = [&]() { return fail(dec.Truncated() ? "truncated stream" : "corrupt stream"); };
 
@@ -380,6 +399,7 @@ bool DecodeConnectivity(const uint8_t* data, size_t size, uint32_t vertex_count,
         if (dec.Decode(&m.seed_fresh[k])) {
           if (next_index >= V) return fail("seed vertex past the vertex count");
           v[k] = next_index++;
+          machine.ReachOneMore();
         } else {
           int32_t d;
           if (!DecodeInteger(&dec, &m.seed_vertex, &d)) return cut();
@@ -387,11 +407,7 @@ bool DecodeConnectivity(const uint8_t* data, size_t size, uint32_t vertex_count,
           v[k] = next_index - 1 - uint32_t(d);
         }
       }
-      outp[0] = v[0];
-      outp[1] = v[1];
-      outp[2] = v[2];
-      outp += 3;
-      ++count;
+      emit(v[0], v[1], v[2]);
       if (!IsDegenerate(v[0], v[1], v[2])) machine.AddSeed(v[0], v[1], v[2]);
       prev = kPrevSeed;
       continue;
@@ -413,6 +429,7 @@ bool DecodeConnectivity(const uint8_t* data, size_t size, uint32_t vertex_count,
           if (dec.Decode(&m.fresh[prev][cand.shape])) {
             if (next_index >= V) return fail("new vertex past the vertex count");
             c = next_index++;
+            machine.ReachOneMore();
             cls = kPrevNew;
             break;
           }
@@ -435,11 +452,7 @@ bool DecodeConnectivity(const uint8_t* data, size_t size, uint32_t vertex_count,
         for (int s = 0; s < kSlotCount; ++s) named = named || (cand.valid[s] && cand.vertex[s] == c);
         if (named) return fail("explicit vertex that a shorter symbol names");
       }
-      outp[0] = b;
-      outp[1] = a;
-      outp[2] = c;
-      outp += 3;
-      ++count;
+      emit(b, a, c);
       machine.Attach(cand, a, b, c);
       prev = cls;
     }

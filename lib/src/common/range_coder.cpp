@@ -9,8 +9,15 @@ constexpr uint32_t kTop = 1u << 24;
 }
 
 double BitModel::Cost(int bit) const {
-  double p0 = P12() / 4096.0;
-  return -std::log2(bit ? 1.0 - p0 : p0);
+  // -log2(p / 4096) for every 12-bit probability: the encoder's rate estimates call this in
+  // their inner loop (rate-distortion quantization), where log2 itself would dominate.
+  static const std::vector<double> kTable = [] {
+    std::vector<double> t(4097, 0.0);
+    for (int p = 1; p <= 4096; ++p) t[size_t(p)] = -std::log2(double(p) / 4096.0);
+    return t;
+  }();
+  const uint32_t p0 = P12();
+  return kTable[bit ? 4096 - p0 : p0];
 }
 
 void RangeEncoder::ShiftLow() {

@@ -34,6 +34,7 @@ namespace {
 // Everything that depends on the input alone, computed once.
 struct Analysis {
   uint32_t V = 0, F = 0;
+  double rdo_lambda = 0.0;  // EncoderOptions::rdo_lambda
   TrajectoryMatrix X;  // centred trajectories, V x 3F
   PcaResult pca;
   double kg_denominator = 0;  // ||A - E(A)||^2: E(A) is the mean trajectory (per-frame centroid)
@@ -258,6 +259,27 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
   };
   std::vector<int64_t> pred(K);
   std::vector<int32_t> r(K);
+  // Rate-distortion quantization (EncoderOptions::rdo_lambda): the model picks each residual
+  // as it codes it, within the bounds that keep q = prediction + residual inside A.8's range.
+  std::vector<double> target(K);
+  std::vector<int64_t> lo(K), hi(K);
+  auto code = [&](CoefficientModel* m, RangeEncoder* enc, int kind, uint32_t v, int32_t* rv,
+                  const int32_t* const* refs, int ref_count) {
+    if (an.rdo_lambda <= 0) {
+      quantize(v, pred.data(), rv);
+      m->Encode(enc, kind, rv, refs, ref_count);
+      return;
+    }
+    const float* xv = t.x.data() + size_t(v) * K;
+    for (uint32_t k = 0; k < K; ++k) {
+      target[k] = xv[k] - double(pred[k]);
+      lo[k] = -int64_t(kMaxQuantized) - pred[k];
+      hi[k] = int64_t(kMaxQuantized) - pred[k];
+    }
+    m->EncodeRdo(enc, kind, target.data(), lo.data(), hi.data(), an.rdo_lambda, rv, refs, ref_count);
+    int32_t* qv = q.data() + size_t(v) * K;
+    for (uint32_t k = 0; k < K; ++k) qv[k] = int32_t(pred[k] + rv[k]);
+  };
   // One context model runs through COARSE and every LEVEL section in stream order (spec
   // A.8.4): small levels do not pay to learn their statistics again.
   CoefficientModel model(CoefficientClasses(t.basis.steps));
@@ -270,9 +292,9 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
       const uint32_t* ref_ids = order.Refs(s);
       PredictCoarse(s, ref_ids, q.data(), K, pred.data());
       int32_t* rv = res.data() + size_t(s.vertex) * K;
-      quantize(s.vertex, pred.data(), rv);
+      // The references are other vertices' residuals: known before this vertex's choice.
       CoarseRefs(s, ref_ids, res.data(), K, &refs);
-      model.Encode(&enc, kResidualCoarse, rv, refs.data(), int(refs.size()));
+      code(&model, &enc, kResidualCoarse, s.vertex, rv, refs.data(), int(refs.size()));
       if (want_histogram) {
         for (uint32_t k = 0; k < K; ++k) out.histogram[rv[k]]++;
       }
@@ -303,10 +325,9 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
         const uint32_t m = rec.link_offsets[i + 1] - rec.link_offsets[i];
         PredictLevel(link, m, q.data(), K, coarser, alpha, pred.data());
         int32_t* rv = res.data() + size_t(v) * K;
-        quantize(v, pred.data(), rv);
         refs.resize(m);
         for (uint32_t j = 0; j < m; ++j) refs[j] = res.data() + size_t(link[j]) * K;
-        model_try->Encode(&enc, kind, rv, refs.data(), int(m));
+        code(model_try.get(), &enc, kind, v, rv, refs.data(), int(m));
       }
       enc.Finish();
       payload.insert(payload.end(), coded.begin(), coded.end());
@@ -467,6 +488,7 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
   an.V = mesh.vertex_count;
   an.F = mesh.frame_count;
   an.container_bytes_per_basis = std::max(0.0, options.container_bytes_per_basis);
+  an.rdo_lambda = std::max(0.0, options.rdo_lambda);
   const uint32_t V = an.V, F = an.F, D = 3 * F;
   Progress(options, 0.0, "pca");
   an.X.resize(V, D);
