@@ -4,7 +4,7 @@
 # undefined when MORPHPACK_FUZZ is on; here each fuzz target adds libFuzzer's main, and
 # fuzz_replay links the same entry points without it to replay fuzz/regressions/ under CTest.
 
-set(MORPHPACK_FUZZ_TARGETS fuzz_container fuzz_sections fuzz_obj_off fuzz_roundtrip)
+set(MORPHPACK_FUZZ_TARGETS fuzz_container fuzz_sections fuzz_obj_off fuzz_roundtrip fuzz_connectivity)
 
 # What each target links (the sections and round-trip targets need the encoder for their
 # seed streams; only the round trip needs the metrics).
@@ -12,6 +12,7 @@ set(_fuzz_libs_fuzz_container morphpack_decoder)
 set(_fuzz_libs_fuzz_sections morphpack_encoder morphpack_io)
 set(_fuzz_libs_fuzz_obj_off morphpack_io)
 set(_fuzz_libs_fuzz_roundtrip morphpack_encoder morphpack_metrics)
+set(_fuzz_libs_fuzz_connectivity morphpack_decoder)
 
 foreach(t IN LISTS MORPHPACK_FUZZ_TARGETS)
   add_executable(${t} ${t}.cpp)
@@ -41,7 +42,8 @@ target_compile_options(make_fuzz_seeds PRIVATE ${MORPHPACK_WARNINGS})
 # LLVMFuzzerTestOneInput, no libFuzzer main (the instrumented objects still need the
 # sanitizer runtimes, which the global link options provide).
 add_executable(fuzz_replay replay/replay_main.cpp replay/replay_container.cpp
-               replay/replay_sections.cpp replay/replay_obj_off.cpp replay/replay_roundtrip.cpp)
+               replay/replay_sections.cpp replay/replay_obj_off.cpp replay/replay_roundtrip.cpp
+               replay/replay_connectivity.cpp)
 target_link_libraries(fuzz_replay PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
 target_include_directories(fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_options(fuzz_replay PRIVATE ${MORPHPACK_WARNINGS})

@@ -23,11 +23,32 @@ inline void QueryAll(const mpk_decoder* d) {
   (void)mpk_decoder_last_message(d);
   const uint32_t done = mpk_decoder_sections_done(d);
   const uint32_t refined = mpk_decoder_levels_refined(d);
-  Check(done >= 1 && done <= 4 + info.level_count);
+  // A stream with a CONNECTIVITY section (HEADER flag bit 0, spec A.15) has it right after
+  // the HEADER: one section more before BASIS, GROUPING and COARSE.
+  Check(info.has_connectivity <= 1);
+  const uint32_t extra = info.has_connectivity;
+  Check(done >= 1 && done <= 4 + extra + info.level_count);
   Check(refined <= info.level_count);
   const size_t V = info.vertex_count, F = info.frame_count, K = info.basis_count;
 
-  if (done >= 2) {
+  // The full-resolution triangle list: known from the start, or once CONNECTIVITY is in.
+  {
+    size_t count = 0;
+    if (extra && done < 2) {
+      Check(mpk_decoder_get_indices(d, nullptr, 0, &count) == MPK_ERROR_ORDER);
+    } else {
+      Check(mpk_decoder_get_indices(d, nullptr, 0, &count) == MPK_OK);
+      Check(count == info.triangle_count);
+      std::vector<uint32_t> idx(count * 3);
+      size_t count2 = 0;
+      Check(mpk_decoder_get_indices(d, idx.data(), count, &count2) == MPK_OK);
+      Check(count2 == count);
+      for (uint32_t i : idx) Check(i < V);
+      if (count > 0) Check(mpk_decoder_get_indices(d, idx.data(), count - 1, &count2) == MPK_ERROR_ARGUMENT);
+    }
+  }
+
+  if (done >= 2 + extra) {
     std::vector<float> mean(3 * F), basis(K * 3 * F);
     Check(mpk_decoder_get_basis(d, mean.data(), basis.data()) == MPK_OK);
   } else {
@@ -35,7 +56,7 @@ inline void QueryAll(const mpk_decoder* d) {
     Check(mpk_decoder_get_basis(d, &dummy, &dummy) == MPK_ERROR_ORDER);
   }
 
-  if (done < 4) {
+  if (done < 4 + extra) {
     size_t count = 0;
     float f = 0;
     int32_t q = 0;

@@ -3,8 +3,10 @@
 // (basis, grouping replay, coarse traversal, level refinement) instead of the checksum.
 //
 // Input: byte 0 selects the section (bits 0-2, modulo the stream's section count), the seed
-// stream (bits 3-4) and, with bit 5 set, hands the rest unframed to the decoder as the whole
-// section (to fuzz the framing itself). The rest is the payload.
+// stream (bits 3-4), with bit 5 set, hands the rest unframed to the decoder as the whole
+// section (to fuzz the framing itself), and with bit 6 set takes the seed stream's variant
+// with a CONNECTIVITY section (bitstream 1.1, spec A.15: the triangle list in the stream,
+// section 1; the decoder is then created without triangles). The rest is the payload.
 //
 // Beyond "no crash", it checks the C API's contract that a failed section leaves the decoder
 // as it was: when the mutated section is rejected, the original section must then be accepted,
@@ -27,13 +29,21 @@ struct Reference {
   std::vector<int32_t> quantized;  // the decoded coefficients of the unaltered stream
 };
 
-const Reference& GetReference(int i) {
-  static std::unique_ptr<Reference> refs[morphpack_fuzz::kSeedStreamCount];
-  if (!refs[i]) {
+// The triangle list mpk_decoder_create takes: none when the stream carries its own.
+bool InStream(const morphpack_fuzz::SeedStream& s) {
+  return s.encoded.sections.size() > 1 && s.encoded.sections[1].kind == morphpack::SectionKind::kConnectivity;
+}
+
+const Reference& GetReference(int i, bool connectivity) {
+  static std::unique_ptr<Reference> refs[2][morphpack_fuzz::kSeedStreamCount];
+  std::unique_ptr<Reference>& slot = refs[connectivity ? 1 : 0][i];
+  if (!slot) {
     auto r = std::make_unique<Reference>();
-    r->seed = morphpack_fuzz::MakeSeedStream(i);
+    r->seed = morphpack_fuzz::MakeSeedStream(i, connectivity);
+    morphpack_fuzz::Check(InStream(r->seed) == connectivity);
     const auto& secs = r->seed.encoded.sections;
-    const auto& tris = r->seed.mesh.triangles;
+    const std::vector<uint32_t> none;
+    const auto& tris = connectivity ? none : r->seed.mesh.triangles;
     mpk_decoder* d = nullptr;
     morphpack_fuzz::Check(mpk_decoder_create(secs[0].bytes.data(), secs[0].bytes.size(), tris.data(),
                                              tris.size(), &d) == MPK_OK);
@@ -45,10 +55,18 @@ const Reference& GetReference(int i) {
     r->quantized.resize(size_t(info.vertex_count) * info.basis_count + 1);
     morphpack_fuzz::Check(mpk_decoder_get_quantized(d, r->quantized.data(), r->quantized.size()) == MPK_OK);
     r->quantized.resize(size_t(info.vertex_count) * info.basis_count);
+    if (connectivity) {
+      // The CONNECTIVITY section gives back exactly the encoder's triangles.
+      std::vector<uint32_t> idx(tris.size() + r->seed.encoded.triangles.size());
+      size_t count = 0;
+      morphpack_fuzz::Check(mpk_decoder_get_indices(d, idx.data(), idx.size() / 3, &count) == MPK_OK);
+      idx.resize(count * 3);
+      morphpack_fuzz::Check(idx == r->seed.encoded.triangles);
+    }
     mpk_decoder_destroy(d);
-    refs[i] = std::move(r);
+    slot = std::move(r);
   }
-  return *refs[i];
+  return *slot;
 }
 
 }  // namespace
@@ -56,9 +74,11 @@ const Reference& GetReference(int i) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   const uint8_t selector = data[0];
-  const Reference& ref = GetReference((selector >> 3) & 3);
+  const bool connectivity = (selector & 0x40) != 0;
+  const Reference& ref = GetReference((selector >> 3) & 3, connectivity);
   const auto& secs = ref.seed.encoded.sections;
-  const auto& tris = ref.seed.mesh.triangles;
+  static const std::vector<uint32_t> kNone;
+  const auto& tris = connectivity ? kNone : ref.seed.mesh.triangles;
   const size_t which = (selector & 7) % secs.size();
   const bool raw = (selector & 0x20) != 0;
 
@@ -112,7 +132,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // Adding anything after the last section is an error, never a crash.
   mpk_info info{};
   mpk_decoder_get_info(d, &info);
-  const bool complete = mpk_decoder_sections_done(d) == 4 + info.level_count;
+  const bool complete = mpk_decoder_sections_done(d) == 4 + info.has_connectivity + info.level_count;
   mpk_result extra = mpk_decoder_add_section(d, mp, mutated.size());
   if (complete) morphpack_fuzz::Check(extra != MPK_OK);
   mpk_decoder_destroy(d);

@@ -11,6 +11,7 @@
 
 #include "morphpack/encoder.hpp"
 #include "morphpack/io.hpp"
+#include "connectivity_seeds.h"
 #include "seed_streams.h"
 
 namespace fs = std::filesystem;
@@ -47,40 +48,62 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path out = argv[1];
-  for (const char* t : {"fuzz_container", "fuzz_sections", "fuzz_obj_off", "fuzz_roundtrip"}) {
+  for (const char* t : {"fuzz_container", "fuzz_sections", "fuzz_obj_off", "fuzz_roundtrip", "fuzz_connectivity"}) {
     fs::create_directories(out / t);
   }
   static const SampleShape kShapes[] = {SampleShape::kBlob, SampleShape::kSheet, SampleShape::kComponents,
                                         SampleShape::kNonManifold};
 
-  // fuzz_sections: selector byte (section i, seed stream s) + the section's payload.
-  for (int s = 0; s < morphpack_fuzz::kSeedStreamCount; ++s) {
-    morphpack_fuzz::SeedStream seed = morphpack_fuzz::MakeSeedStream(s);
-    const auto& secs = seed.encoded.sections;
-    for (size_t i = 0; i < secs.size() && i < 8; ++i) {
-      std::vector<uint8_t> b{uint8_t((s << 3) | int(i))};
-      b.insert(b.end(), secs[i].bytes.begin() + 2, secs[i].bytes.end() - 4);
-      WriteFile(out / "fuzz_sections" / (std::string(ShapeName(s)) + "_section" + std::to_string(i)), b);
+  // fuzz_sections: selector byte (section i, seed stream s, bit 6: the variant with a
+  // CONNECTIVITY section) + the section's payload; fuzz_container: the same streams packed
+  // (container version 1, or version 2 without a triangle list).
+  for (int conn = 0; conn < 2; ++conn) {
+    const std::string suffix = conn ? "_conn" : "";
+    for (int s = 0; s < morphpack_fuzz::kSeedStreamCount; ++s) {
+      morphpack_fuzz::SeedStream seed = morphpack_fuzz::MakeSeedStream(s, conn != 0);
+      const auto& secs = seed.encoded.sections;
+      for (size_t i = 0; i < secs.size() && i < 8; ++i) {
+        std::vector<uint8_t> b{uint8_t((conn << 6) | (s << 3) | int(i))};
+        b.insert(b.end(), secs[i].bytes.begin() + 2, secs[i].bytes.end() - 4);
+        WriteFile(out / "fuzz_sections" / (std::string(ShapeName(s)) + suffix + "_section" + std::to_string(i)), b);
+      }
+      WriteFile(out / "fuzz_container" / (std::string(ShapeName(s)) + suffix + "_seed.mpk"),
+                morphpack::PackContainer(seed.mesh, seed.encoded));
+      if (conn) {
+        // The real CONNECTIVITY payload as a fuzz_connectivity decode input (V, T, payload).
+        const uint32_t V = seed.mesh.vertex_count, T = seed.mesh.triangle_count();
+        if (V <= 4096 && T <= 8192) {
+          std::vector<uint8_t> b{0, uint8_t(V), uint8_t(V >> 8), uint8_t(T), uint8_t(T >> 8)};
+          b.insert(b.end(), secs[1].bytes.begin() + 2, secs[1].bytes.end() - 4);
+          WriteFile(out / "fuzz_connectivity" / ("decode_stream_" + std::string(ShapeName(s))), b);
+        }
+      }
     }
-    WriteFile(out / "fuzz_container" / (std::string(ShapeName(s)) + "_seed.mpk"),
-              morphpack::PackContainer(seed.mesh, seed.encoded));
+  }
+  for (const auto& cs : morphpack_fuzz::MakeConnectivitySeeds()) {
+    WriteFile(out / "fuzz_connectivity" / cs.name, cs.bytes);
   }
 
-  // fuzz_container: more containers, from other sizes and rate controls.
-  for (int s = 0; s < 4; ++s) {
+  // fuzz_container: more containers, from other sizes and rate controls, with the triangle
+  // list in the container (version 1) and in the stream (version 2).
+  for (int i = 0; i < 8; ++i) {
+    const int s = i % 4;
+    const bool conn = i >= 4;
+    const std::string name = std::string(ShapeName(s)) + (conn ? "_conn" : "");
     DynamicMesh m = morphpack::MakeSampleSequence(kShapes[s], 3, 4);
     EncoderOptions o;
+    o.connectivity_in_stream = conn;
     o.rate_control = EncoderOptions::RateControl::kTargetKG;
     o.target_kg = 2.0;
     morphpack::EncodeResult r;
     if (morphpack::Encode(m, o, &r).ok()) {
-      WriteFile(out / "fuzz_container" / (std::string(ShapeName(s)) + "_kg.mpk"), morphpack::PackContainer(m, r));
+      WriteFile(out / "fuzz_container" / (name + "_kg.mpk"), morphpack::PackContainer(m, r));
     }
     o.rate_control = EncoderOptions::RateControl::kFixed;
     o.basis_count = 1;
     o.max_levels = 0;
     if (morphpack::Encode(m, o, &r).ok()) {
-      WriteFile(out / "fuzz_container" / (std::string(ShapeName(s)) + "_k1_nolevels.mpk"),
+      WriteFile(out / "fuzz_container" / (name + "_k1_nolevels.mpk"),
                 morphpack::PackContainer(m, r));
     }
   }
@@ -121,7 +144,7 @@ int main(int argc, char** argv) {
     WriteFile(out / "fuzz_roundtrip" / ("triangles_" + std::to_string(n)), tris);
     ++n;
   }
-  std::printf("make_fuzz_seeds: wrote %s/{fuzz_container,fuzz_sections,fuzz_obj_off,fuzz_roundtrip}\n",
+  std::printf("make_fuzz_seeds: wrote %s/{fuzz_container,fuzz_sections,fuzz_obj_off,fuzz_roundtrip,fuzz_connectivity}\n",
               out.string().c_str());
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 #include <vector>
 
 #include "morphpack/encoder.hpp"
@@ -23,7 +24,11 @@ constexpr int kSeedStreamCount = 4;
 
 // Small meshes (tens of vertices, a handful of frames) so that one decode costs well under
 // a millisecond; fixed-rate encoding with a few levels, so that every section kind exists.
-inline SeedStream MakeSeedStream(int i) {
+// With `connectivity`, the triangle list is in the stream (EncoderOptions::
+// connectivity_in_stream: HEADER flag bit 0, a CONNECTIVITY section after the HEADER, spec
+// A.15); mesh is then renumbered to the stream's vertex order and its triangles are the
+// decoder's, and mpk_decoder_create takes no triangle list.
+inline SeedStream MakeSeedStream(int i, bool connectivity = false) {
   using morphpack::SampleShape;
   static const SampleShape kShapes[kSeedStreamCount] = {SampleShape::kBlob, SampleShape::kSheet,
                                                         SampleShape::kComponents, SampleShape::kNonManifold};
@@ -34,10 +39,23 @@ inline SeedStream MakeSeedStream(int i) {
   o.basis_count = 3;
   o.step = 0.0;
   o.max_levels = 3;
+  o.connectivity_in_stream = connectivity;
   morphpack::Status st = morphpack::Encode(s.mesh, o, &s.encoded);
   if (!st.ok()) {
-    std::fprintf(stderr, "seed stream %d: %s\n", i, st.message.c_str());
+    std::fprintf(stderr, "seed stream %d%s: %s\n", i, connectivity ? " (connectivity)" : "", st.message.c_str());
     std::abort();
+  }
+  if (connectivity) {
+    // The mesh as the stream numbers it (positions reordered like the encoder did).
+    morphpack::DynamicMesh r = s.mesh;
+    const std::vector<uint32_t>& order = s.encoded.vertex_order;
+    for (uint32_t f = 0; f < s.mesh.frame_count; ++f) {
+      for (uint32_t v = 0; v < s.mesh.vertex_count; ++v) {
+        for (int a = 0; a < 3; ++a) r.frame(f)[3 * size_t(order[v]) + size_t(a)] = s.mesh.frame(f)[3 * size_t(v) + size_t(a)];
+      }
+    }
+    r.triangles = s.encoded.triangles;
+    s.mesh = std::move(r);
   }
   return s;
 }

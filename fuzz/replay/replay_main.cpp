@@ -20,6 +20,7 @@ extern "C" int FuzzContainerEntry(const uint8_t* data, size_t size);
 extern "C" int FuzzSectionsEntry(const uint8_t* data, size_t size);
 extern "C" int FuzzObjOffEntry(const uint8_t* data, size_t size);
 extern "C" int FuzzRoundtripEntry(const uint8_t* data, size_t size);
+extern "C" int FuzzConnectivityEntry(const uint8_t* data, size_t size);
 
 namespace fs = std::filesystem;
 
@@ -35,7 +36,8 @@ int main(int argc, char** argv) {
   const Target kTargets[] = {{"fuzz_container", FuzzContainerEntry},
                              {"fuzz_sections", FuzzSectionsEntry},
                              {"fuzz_obj_off", FuzzObjOffEntry},
-                             {"fuzz_roundtrip", FuzzRoundtripEntry}};
+                             {"fuzz_roundtrip", FuzzRoundtripEntry},
+                             {"fuzz_connectivity", FuzzConnectivityEntry}};
   const fs::path root = argv[1];
   double limit = 10.0;
   if (const char* env = std::getenv("MORPHPACK_FUZZ_REPLAY_SECONDS")) limit = std::atof(env);

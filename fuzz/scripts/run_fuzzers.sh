@@ -14,7 +14,7 @@ work="${MORPHPACK_FUZZ_WORK:-/tmp/morphpack-fuzz}"
 seconds="${1:-600}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_container fuzz_sections fuzz_obj_off fuzz_roundtrip)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_container fuzz_sections fuzz_obj_off fuzz_roundtrip fuzz_connectivity)
 
 mkdir -p "$work"
 "$build/fuzz/make_fuzz_seeds" "$work/seeds"
@@ -23,7 +23,7 @@ for t in "${targets[@]}"; do
   echo "== $t: $seconds s, log $work/$t.log" >&2
   # -timeout: an input slower than 10 s is a finding; -rss_limit_mb also caps single mallocs.
   nice -n 10 "$build/fuzz/$t" "$work/corpus/$t" "$work/seeds/$t" \
-    -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+    -max_total_time="$seconds" -max_len=4096 -rss_limit_mb=2048 -timeout=10 \
     -artifact_prefix="$work/artifacts/$t/" -print_final_stats=1 >"$work/$t.log" 2>&1 || true
   grep -E "^stat::number_of_executed_units|^Done|ERROR|SUMMARY" "$work/$t.log" >&2 || true
   ls "$work/artifacts/$t" >&2
