@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "common/connectivity_coder.h"
+#include "mesh_fixtures.h"
 #include "morphpack/io.hpp"
 
 using namespace morphpack;
@@ -76,17 +77,7 @@ ConnectivityEncoding RoundTrip(uint32_t v, const std::vector<uint32_t>& tris) {
   return enc;
 }
 
-// (n+1) x (m+1) vertices, two triangles per cell, counter-clockwise: an open sheet.
-std::vector<uint32_t> Grid(uint32_t n, uint32_t m) {
-  std::vector<uint32_t> t;
-  for (uint32_t y = 0; y < m; ++y) {
-    for (uint32_t x = 0; x < n; ++x) {
-      uint32_t a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
-      t.insert(t.end(), {a, b, d, a, d, c});
-    }
-  }
-  return t;
-}
+using morphpack_test::Grid;
 
 // A closed genus-0 surface: an icosahedron subdivided `levels` times (midpoints shared).
 std::vector<uint32_t> Icosphere(int levels, uint32_t* vertex_count) {

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "common/topology.h"
+#include "mesh_fixtures.h"
 
 using namespace morphpack;
 
@@ -15,17 +16,7 @@ std::vector<uint32_t> Octahedron() {
   return {0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 1, 5, 2, 1, 5, 3, 2, 5, 4, 3, 5, 1, 4};
 }
 
-// A regular grid of (n+1) x (n+1) vertices, two triangles per cell: an open sheet.
-std::vector<uint32_t> Grid(uint32_t n) {
-  std::vector<uint32_t> t;
-  for (uint32_t y = 0; y < n; ++y) {
-    for (uint32_t x = 0; x < n; ++x) {
-      uint32_t a = y * (n + 1) + x, b = a + 1, c = a + n + 1, d = c + 1;
-      t.insert(t.end(), {a, b, d, a, d, c});
-    }
-  }
-  return t;
-}
+using morphpack_test::Grid;
 
 }  // namespace
 
