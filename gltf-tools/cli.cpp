@@ -373,8 +373,10 @@ const char* kUnpackHelp =
     "\n"
     "Decodes EXT_morph_pca_compression into standard glTF (no extension left): the decoded\n"
     "form of spec/README.md. With -o DIR/ (a trailing slash or an existing folder), writes one\n"
-    "OBJ per frame instead, vertices and faces in the order of the glTF vertices (for a file\n"
-    "packed from OBJ frames: the order of the source frames).\n"
+    "OBJ per frame instead, vertices and faces in the order of the glTF vertices: for a file\n"
+    "packed from OBJ frames, the order of the source frames, except that pack --required\n"
+    "(without --keep-vertex-order) puts the vertices in the stream's order (spec A.15);\n"
+    "morphpack eval lines such frames up with the source.\n"
     "\n"
     "  --level L   decode only the first L LEVEL sections (progressive preview)\n"
     "  --json      print a summary as JSON\n";
