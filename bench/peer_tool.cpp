@@ -1186,11 +1186,8 @@ int CmdMpk(const Args& a) {
     DynamicMesh decoded;
     Check(DecodeSections(res.sections, {}, mesh.vertex_count, &decoded), "decode");
     // The decoded vertices are in the stream's order: compare with the source in that order.
-    DynamicMesh source = mesh;
+    DynamicMesh source = RenumberVertices(mesh, res.vertex_order);
     source.triangles = res.triangles;
-    for (uint32_t f = 0; f < F; ++f)
-      for (uint32_t v = 0; v < V; ++v)
-        for (int c = 0; c < 3; ++c) source.frame(f)[3 * size_t(res.vertex_order[v]) + size_t(c)] = mesh.frame(f)[3 * size_t(v) + size_t(c)];
     json j = ErrorJson(source, decoded);
     const size_t own_conn = res.stats.connectivity_bytes;
     const size_t stream = res.stats.total_bytes() - own_conn;  // codec sections without CONNECTIVITY

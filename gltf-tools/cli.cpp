@@ -707,11 +707,10 @@ int CmdEval(int argc, char** argv) {
         if (rt[t] != rt[t + 1] && rt[t + 1] != rt[t + 2] && rt[t] != rt[t + 2]) coded.triangles.insert(coded.triangles.end(), {rt[t], rt[t + 1], rt[t + 2]});
       std::vector<uint32_t> order, tris;
       if (morphpack::StreamVertexOrder(coded, &order, &tris).ok() && tris == cand[i].mesh.triangles) {
-        morphpack::DynamicMesh back = cand[i].mesh;
-        const uint32_t V = back.vertex_count;
-        for (uint32_t f = 0; f < back.frame_count; ++f)
-          for (uint32_t v = 0; v < V; ++v)
-            for (int c = 0; c < 3; ++c) back.frame(f)[3 * size_t(v) + size_t(c)] = cand[i].mesh.frame(f)[3 * size_t(order[v]) + size_t(c)];
+        // order takes source vertices to stream vertices; its inverse brings the candidate back.
+        std::vector<uint32_t> back_order(order.size());
+        for (uint32_t v = 0; v < order.size(); ++v) back_order[order[v]] = v;
+        morphpack::DynamicMesh back = morphpack::RenumberVertices(cand[i].mesh, back_order);
         back.triangles = ref[i].mesh.triangles;
         cand[i].mesh = std::move(back);
         reordered = true;

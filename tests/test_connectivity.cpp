@@ -5,6 +5,8 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <random>
 #include <sys/stat.h>
@@ -127,17 +129,32 @@ double BitsPerTriangle(const ConnectivityEncoding& e, size_t index_count) {
   return 8.0 * double(e.bytes.size()) / double(index_count / 3);
 }
 
-bool DirExists(const std::string& path) {
-  struct stat st;
-  return stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-}
-
 const char* const kRealMeshes[] = {"chickenCrossing", "pdance", "horse-gallop", "pcow", "samba", "vellum_drape"};
 
+// One frame of a shared sequence (every frame has the same triangles): extracted from
+// ../shared/data/NAME.tar.xz into the temporary folder once, then read from there.
 bool LoadFirstFrame(const std::string& name, DynamicMesh* mesh) {
-  std::string dir = "/tmp/data/" + name;
-  if (!DirExists(dir)) return false;
-  Status s = ReadFrameSequence({dir}, mesh, 0, 1);
+  const std::string archive = std::string(MORPHPACK_SHARED_DATA) + "/" + name + ".tar.xz";
+  struct stat st;
+  if (stat(archive.c_str(), &st) != 0) return false;
+  const std::string tmp = (std::filesystem::temp_directory_path() / ("morphpack-test-conn-" + name)).string();
+  const std::string member_file = tmp + "/member.txt";
+  if (!std::filesystem::exists(member_file)) {
+    std::filesystem::create_directories(tmp);
+    const std::string list = "tar -tJf '" + archive + "' 2>/dev/null | grep -m1 -E '[.](obj|off)$' > '" +
+                             member_file + ".part'";
+    if (std::system(list.c_str()) != 0) return false;
+    std::ifstream in(member_file + ".part");
+    std::string member;
+    std::getline(in, member);
+    if (member.empty()) return false;
+    if (std::system(("tar -xJf '" + archive + "' -C '" + tmp + "' '" + member + "'").c_str()) != 0) return false;
+    std::filesystem::rename(member_file + ".part", member_file);
+  }
+  std::ifstream in(member_file);
+  std::string member;
+  std::getline(in, member);
+  Status s = ReadFrameSequence({tmp + "/" + member}, mesh, 0, 1);
   EXPECT_TRUE(s.ok()) << s.message;
   return s.ok();
 }
@@ -348,7 +365,7 @@ TEST(Connectivity, TruncatedChangedAndLongerStreamsOfAGridFailCleanly) {
 
 TEST(Connectivity, TruncatedChangedAndLongerStreamsOfARealMeshFailCleanly) {
   DynamicMesh mesh;
-  if (!LoadFirstFrame("chickenCrossing", &mesh)) GTEST_SKIP() << "/tmp/data/chickenCrossing is absent";
+  if (!LoadFirstFrame("chickenCrossing", &mesh)) GTEST_SKIP() << "shared data absent: " << MORPHPACK_SHARED_DATA << "/chickenCrossing.tar.xz";
   DamageTests(mesh.triangles, mesh.vertex_count, 3);
 }
 
@@ -373,5 +390,5 @@ TEST(Connectivity, RealMeshesRoundTripAtTwoToThreeBitsPerTriangle) {
                 mesh.vertex_count, t, e.bytes.size(), bpt, ms);
     EXPECT_LT(bpt, 3.5) << name;
   }
-  if (found == 0) GTEST_SKIP() << "none of the meshes is in /tmp/data (unpack /work/shared/data/NAME.tar.xz)";
+  if (found == 0) GTEST_SKIP() << "shared data absent: none of the archives is in " << MORPHPACK_SHARED_DATA;
 }

@@ -114,6 +114,10 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
 Status StreamVertexOrder(const DynamicMesh& mesh, std::vector<uint32_t>* new_from_old,
                          std::vector<uint32_t>* triangles);
 
+// `mesh` with vertex v renumbered to new_from_old[v] (a permutation of the vertex count): the
+// positions of every frame move, and the triangle indices are mapped.
+DynamicMesh RenumberVertices(const DynamicMesh& mesh, const std::vector<uint32_t>& new_from_old);
+
 // The standalone container (spec A.10): triangles (version 1, or none in version 2 when the
 // stream has its CONNECTIVITY section) and all sections in one buffer.
 std::vector<uint8_t> PackContainer(const DynamicMesh& mesh, const EncodeResult& result);

@@ -31,45 +31,20 @@ CoefficientModel::CoefficientModel(const std::vector<uint8_t>& classes)
 void CoefficientModel::NeighbourClasses(const int32_t* const* refs, int ref_count) {
   // Class of the mean |residual| of coefficient k over the reference vertices (spec A.8.4):
   // 0 if all zero, then <= 1/2, <= 3/2, more. References outer and k inner, so that the
-  // sums run over contiguous rows (this is the decoder's hot loop). Each |r| is capped at
-  // 2n: a single value of 2n already puts the mean above 3/2, so the class is unchanged, and
-  // the sum stays within 32 bits for n <= 2^14 (larger n, from hubs, take 64 bits).
+  // sums run over contiguous rows (this is the decoder's hot loop).
   const uint32_t K = basis_count_;
   const int64_t n = ref_count;
-  nb_class_.resize(K);
-  if (n == 0) {
-    std::fill(nb_class_.begin(), nb_class_.end(), uint8_t(0));
-    return;
-  }
-  if (n <= (1 << 14)) {
-    nb_sum32_.assign(K, 0);
-    int32_t* sum = nb_sum32_.data();
-    const int32_t cap = int32_t(2 * n);
-    for (int i = 0; i < ref_count; ++i) {
-      const int32_t* row = refs[i];
-      for (uint32_t k = 0; k < K; ++k) {
-        const int32_t v = row[k];
-        const int32_t a = v < 0 ? -v : v;  // |v| <= 2^25 (A.8 bounds), no overflow
-        sum[k] += a < cap ? a : cap;
-      }
-    }
-    // Branch-free form of the classes above (n > 0): (s > 0) + (2s > n) + (2s > 3n).
-    const int32_t n32 = int32_t(n), n3 = int32_t(3 * n);
-    for (uint32_t k = 0; k < K; ++k) {
-      const int32_t sk = sum[k];  // <= n * 2n <= 2^29
-      nb_class_[k] = uint8_t(int(sk > 0) + int(2 * sk > n32) + int(2 * sk > n3));
-    }
-    return;
-  }
   nb_sum_.assign(K, 0);
   int64_t* sum = nb_sum_.data();
   for (int i = 0; i < ref_count; ++i) {
     const int32_t* row = refs[i];
     for (uint32_t k = 0; k < K; ++k) sum[k] += row[k] < 0 ? -int64_t(row[k]) : int64_t(row[k]);
   }
+  // Branch-free form of the classes above: (s > 0) + (2s > n) + (2s > 3n); all 0 for n = 0.
+  nb_class_.resize(K);
   for (uint32_t k = 0; k < K; ++k) {
     const int64_t sk = sum[k];
-    nb_class_[k] = uint8_t(sk == 0 ? 0 : (2 * sk <= n ? 1 : (2 * sk <= 3 * n ? 2 : 3)));
+    nb_class_[k] = uint8_t(int(sk > 0) + int(2 * sk > n) + int(2 * sk > 3 * n));
   }
 }
 

@@ -72,7 +72,6 @@ class CoefficientModel {
   std::vector<uint8_t> classes_;
   std::vector<IntegerContext> contexts_;  // [kind][bucket(k)][previous][neighbourhood]
   std::vector<int64_t> nb_sum_;           // scratch of NeighbourClasses
-  std::vector<int32_t> nb_sum32_;
   std::vector<uint8_t> nb_class_;
 };
 

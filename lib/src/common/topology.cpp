@@ -425,7 +425,9 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
     for (const uint32_t* it = fans.begin(u); it != fans.end(u); ++it) {
       const uint32_t t = *it;
       const Triangle& tri = mesh.triangle(t);
-      for (uint32_t v : tri) touched.push_back(v);
+      for (uint32_t v : tri) {
+        if (fans.size(v) > kMaxGateFan) touched.push_back(v);  // only hubs need the visit below
+      }
       if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) continue;
       const int at = tri[0] == u ? 0 : (tri[1] == u ? 1 : 2);
       const int cy = (at + 1) % 3, cz = (at + 2) % 3;
@@ -451,7 +453,7 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
     }
     // Hubs enter, at the lowest priority, once a neighbour is decoded.
     for (uint32_t v : touched) {
-      if (!decoded[v] && !in_set[v] && fans.size(v) > kMaxGateFan) {
+      if (!decoded[v] && !in_set[v]) {
         gates[v] = Gate{0, 0};
         in_set[v] = 1;
         candidates.push(key_of(v));

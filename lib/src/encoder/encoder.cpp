@@ -728,18 +728,8 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
   ConnectivityEncoding ce;
   st = EncodeConnectivity(mesh.vertex_count, mesh.triangles, &ce);
   if (!st.ok()) return st;
-  DynamicMesh renumbered;
-  renumbered.vertex_count = mesh.vertex_count;
-  renumbered.frame_count = mesh.frame_count;
-  renumbered.triangles = ce.triangles;
-  renumbered.positions.resize(mesh.positions.size());
-  for (uint32_t f = 0; f < mesh.frame_count; ++f) {
-    const float* src = mesh.frame(f);
-    float* dst = renumbered.frame(f);
-    for (uint32_t v = 0; v < mesh.vertex_count; ++v) {
-      for (int a = 0; a < 3; ++a) dst[3 * size_t(ce.new_from_old[v]) + size_t(a)] = src[3 * size_t(v) + size_t(a)];
-    }
-  }
+  DynamicMesh renumbered = RenumberVertices(mesh, ce.new_from_old);
+  renumbered.triangles = ce.triangles;  // the decoder's order of the same triangles
   st = EncodeCore(renumbered, options, result);
   if (!st.ok()) return st;
   StreamHeader h;
@@ -756,6 +746,23 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
   result->vertex_order = std::move(ce.new_from_old);
   result->triangles = std::move(ce.triangles);
   return Status::Ok();
+}
+
+DynamicMesh RenumberVertices(const DynamicMesh& mesh, const std::vector<uint32_t>& new_from_old) {
+  DynamicMesh out;
+  out.vertex_count = mesh.vertex_count;
+  out.frame_count = mesh.frame_count;
+  out.positions.resize(mesh.positions.size());
+  for (uint32_t f = 0; f < mesh.frame_count; ++f) {
+    const float* src = mesh.frame(f);
+    float* dst = out.frame(f);
+    for (uint32_t v = 0; v < mesh.vertex_count; ++v) {
+      for (int a = 0; a < 3; ++a) dst[3 * size_t(new_from_old[v]) + size_t(a)] = src[3 * size_t(v) + size_t(a)];
+    }
+  }
+  out.triangles.reserve(mesh.triangles.size());
+  for (uint32_t i : mesh.triangles) out.triangles.push_back(new_from_old[i]);
+  return out;
 }
 
 Status StreamVertexOrder(const DynamicMesh& mesh, std::vector<uint32_t>* new_from_old,
