@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "common/connectivity_coder.h"
 #include "mesh_fixtures.h"
@@ -131,32 +132,31 @@ double BitsPerTriangle(const ConnectivityEncoding& e, size_t index_count) {
 
 const char* const kRealMeshes[] = {"chickenCrossing", "pdance", "horse-gallop", "pcow", "samba", "vellum_drape"};
 
-// One frame of a shared sequence (every frame has the same triangles): extracted from
-// ../shared/data/NAME.tar.xz into the temporary folder once, then read from there.
+// One frame of a shared sequence (every frame has the same triangles), extracted from
+// ../shared/data/NAME.tar.xz into a folder of this process (ctest runs tests in parallel),
+// read, and removed.
 bool LoadFirstFrame(const std::string& name, DynamicMesh* mesh) {
   const std::string archive = std::string(MORPHPACK_SHARED_DATA) + "/" + name + ".tar.xz";
   struct stat st;
   if (stat(archive.c_str(), &st) != 0) return false;
-  const std::string tmp = (std::filesystem::temp_directory_path() / ("morphpack-test-conn-" + name)).string();
-  const std::string member_file = tmp + "/member.txt";
-  if (!std::filesystem::exists(member_file)) {
-    std::filesystem::create_directories(tmp);
-    const std::string list = "tar -tJf '" + archive + "' 2>/dev/null | grep -m1 -E '[.](obj|off)$' > '" +
-                             member_file + ".part'";
-    if (std::system(list.c_str()) != 0) return false;
-    std::ifstream in(member_file + ".part");
-    std::string member;
-    std::getline(in, member);
-    if (member.empty()) return false;
-    if (std::system(("tar -xJf '" + archive + "' -C '" + tmp + "' '" + member + "'").c_str()) != 0) return false;
-    std::filesystem::rename(member_file + ".part", member_file);
-  }
-  std::ifstream in(member_file);
+  const std::string tmp = (std::filesystem::temp_directory_path() /
+                           ("morphpack-test-conn-" + name + "-" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(tmp);
+  const std::string list = "tar -tJf '" + archive + "' 2>/dev/null | grep -m1 -E '[.](obj|off)$' > '" + tmp + "/member'";
   std::string member;
-  std::getline(in, member);
-  Status s = ReadFrameSequence({tmp + "/" + member}, mesh, 0, 1);
-  EXPECT_TRUE(s.ok()) << s.message;
-  return s.ok();
+  if (std::system(list.c_str()) == 0) {
+    std::ifstream in(tmp + "/member");
+    std::getline(in, member);
+  }
+  bool ok = !member.empty() &&
+            std::system(("tar -xJf '" + archive + "' -C '" + tmp + "' '" + member + "'").c_str()) == 0;
+  if (ok) {
+    Status s = ReadFrameSequence({tmp + "/" + member}, mesh, 0, 1);
+    EXPECT_TRUE(s.ok()) << s.message;
+    ok = s.ok();
+  }
+  std::filesystem::remove_all(tmp);
+  return ok;
 }
 
 // Checks the decoder's contract on a damaged stream: fail cleanly, or a well-formed list.
