@@ -26,36 +26,51 @@ std::vector<uint8_t> CoefficientClasses(const std::vector<float>& basis_steps) {
 }
 
 CoefficientModel::CoefficientModel(const std::vector<uint8_t>& classes)
-    : basis_count_(uint32_t(classes.size())), classes_(classes), contexts_(size_t(3) * kBuckets * 4 * 4) {}
+    : basis_count_(uint32_t(classes.size())), classes_(classes), contexts_(size_t(3) * kBuckets * 4 * 4) {
+  class_offset_.reserve(classes.size());
+  for (uint8_t c : classes) class_offset_.push_back(uint16_t(c * 16u));
+}
 
 void CoefficientModel::NeighbourClasses(const int32_t* const* refs, int ref_count) {
   // Class of the mean |residual| of coefficient k over the reference vertices (spec A.8.4):
   // 0 if all zero, then <= 1/2, <= 3/2, more. References outer and k inner, so that the
   // sums run over contiguous rows (this is the decoder's hot loop).
   const uint32_t K = basis_count_;
-  const int64_t n = ref_count;
+  const uint32_t n = uint32_t(ref_count);
   nb_sum_.assign(K, 0);
-  int64_t* sum = nb_sum_.data();
-  for (int i = 0; i < ref_count; ++i) {
-    const int32_t* row = refs[i];
-    for (uint32_t k = 0; k < K; ++k) sum[k] += row[k] < 0 ? -int64_t(row[k]) : int64_t(row[k]);
+  uint32_t* sum = nb_sum_.data();
+  // 32-bit sums of min(|r|, 2^16): exact classes while n < 2^15. A clamped term alone makes
+  // 2 * sum >= 2^17 > 3n (class 3, as the exact sum would), and n terms of at most 2^16
+  // cannot wrap. Half the width of 64-bit sums, so twice the lanes per vector.
+  constexpr uint32_t kClamp = 1u << 16;
+  if (n < (1u << 15)) {
+    for (uint32_t i = 0; i < n; ++i) {
+      const int32_t* row = refs[i];
+      for (uint32_t k = 0; k < K; ++k) {
+        const uint32_t m = uint32_t(row[k] < 0 ? -int64_t(row[k]) : int64_t(row[k]));
+        sum[k] += m < kClamp ? m : kClamp;
+      }
+    }
+  } else {
+    // Never reached by streams within the A.9 limits (a gate or link this large); kept
+    // exact anyway: saturating sums give the same classes.
+    for (uint32_t i = 0; i < n; ++i) {
+      for (uint32_t k = 0; k < K; ++k) {
+        const uint64_t m = uint64_t(refs[i][k] < 0 ? -int64_t(refs[i][k]) : int64_t(refs[i][k]));
+        const uint64_t t = uint64_t(sum[k]) + m;
+        sum[k] = t > 0xFFFFFFFFu ? 0xFFFFFFFFu : uint32_t(t);
+      }
+    }
   }
   // Branch-free form of the classes above: (s > 0) + (2s > n) + (2s > 3n); all 0 for n = 0.
+  // Stored with the energy class folded in (its offset in the context table), since
+  // Context reads both for every coefficient.
   nb_class_.resize(K);
+  const uint64_t n64 = n;
   for (uint32_t k = 0; k < K; ++k) {
-    const int64_t sk = sum[k];
-    nb_class_[k] = uint8_t(int(sk > 0) + int(2 * sk > n) + int(2 * sk > 3 * n));
+    const uint64_t sk = sum[k];
+    nb_class_[k] = uint16_t(class_offset_[k] + unsigned(sk > 0) + unsigned(2 * sk > n64) + unsigned(2 * sk > 3 * n64));
   }
-}
-
-IntegerContext* CoefficientModel::Context(int kind, uint32_t k, int32_t previous) {
-  // previous: |residual| of coefficient k-1 of the same vertex, 0/1/2+, and 3 for k = 0.
-  // Branch-free: 0 for 0, 1 for +-1, 2 beyond (|previous| < 2^31 by the A.8 bounds).
-  const uint32_t mag = uint32_t(previous < 0 ? -previous : previous);
-  const int prev = k == 0 ? 3 : int(mag > 0) + int(mag > 1);
-  const size_t index =
-      ((size_t(kind) * kBuckets + size_t(classes_[k])) * 4 + size_t(prev)) * 4 + size_t(nb_class_[k]);
-  return &contexts_[index];
 }
 
 void CoefficientModel::Encode(RangeEncoder* enc, int kind, const int32_t* residual,
@@ -93,10 +108,15 @@ void CoefficientModel::EncodeRdo(RangeEncoder* enc, int kind, const double* targ
 bool CoefficientModel::Decode(RangeDecoder* dec, int kind, int32_t* residual,
                               const int32_t* const* refs, int ref_count) {
   NeighbourClasses(refs, ref_count);
-  for (uint32_t k = 0; k < basis_count_; ++k) {
-    if (!DecodeInteger(dec, Context(kind, k, k ? residual[k - 1] : 0), &residual[k])) return false;
+  // A local copy of the decoder: its range and code stay in registers across the K
+  // integers instead of being stored after every bit (the context stores could alias them).
+  RangeDecoder local = *dec;
+  bool ok = true;
+  for (uint32_t k = 0; k < basis_count_ && ok; ++k) {
+    ok = DecodeInteger(&local, Context(kind, k, k ? residual[k - 1] : 0), &residual[k]);
   }
-  return true;
+  *dec = local;
+  return ok;
 }
 
 }  // namespace morphpack

@@ -71,10 +71,21 @@ class CoefficientModel {
   uint32_t basis_count_;
   std::vector<uint8_t> classes_;
   std::vector<IntegerContext> contexts_;  // [kind][bucket(k)][previous][neighbourhood]
-  std::vector<int64_t> nb_sum_;           // scratch of NeighbourClasses
-  std::vector<uint8_t> nb_class_;
+  std::vector<uint16_t> class_offset_;    // 16 * classes_[k]
+  std::vector<uint32_t> nb_sum_;          // scratch of NeighbourClasses
+  std::vector<uint16_t> nb_class_;        // 16 * classes_[k] + neighbourhood class of k
 };
 
+
+inline IntegerContext* CoefficientModel::Context(int kind, uint32_t k, int32_t previous) {
+  // previous: |residual| of coefficient k-1 of the same vertex, 0/1/2+, and 3 for k = 0.
+  // Branch-free: 0 for 0, 1 for +-1, 2 beyond (|previous| < 2^31 by the A.8 bounds).
+  // The index is ((kind * 16 + class) * 4 + prev) * 4 + nb (spec A.8.4); nb_class_ holds
+  // class * 16 + nb. Inline: it runs once per coefficient.
+  const uint32_t mag = uint32_t(previous < 0 ? -previous : previous);
+  const size_t prev = k == 0 ? 3 : size_t(mag > 0) + size_t(mag > 1);
+  return &contexts_[size_t(kind) * kBuckets * 16 + prev * 4 + nb_class_[k]];
+}
 
 }  // namespace morphpack
 

@@ -71,22 +71,6 @@ RangeDecoder::RangeDecoder(const uint8_t* data, size_t size) : data_(data), size
   if (code_ == 0xFFFFFFFFu) corrupt_ = true;
 }
 
-uint32_t RangeDecoder::DecodeDirect(int bit_count) {
-  uint32_t value = 0;
-  for (int i = 0; i < bit_count; ++i) {
-    range_ >>= 1;
-    uint32_t bit = code_ >= range_ ? 1u : 0u;
-    if (bit) code_ -= range_;
-    value = (value << 1) | bit;
-    while (range_ < kTop) {
-      range_ <<= 8;
-      code_ = (code_ << 8) | Next();
-    }
-    if (code_ >= range_) corrupt_ = true;
-  }
-  return value;
-}
-
 void EncodeInteger(RangeEncoder* enc, IntegerContext* ctx, int32_t value) {
   enc->Encode(&ctx->zero, value == 0 ? 0 : 1);
   if (value == 0) return;

@@ -79,7 +79,23 @@ class RangeDecoder {
     if (code_ >= range_) corrupt_ = true;
     return bit;
   }
-  uint32_t DecodeDirect(int bit_count);
+  // Inline as well, so that a decoder copied into a local (CoefficientModel::Decode) stays
+  // in registers: an out-of-line call would take its address.
+  uint32_t DecodeDirect(int bit_count) {
+    uint32_t value = 0;
+    for (int i = 0; i < bit_count; ++i) {
+      range_ >>= 1;
+      const uint32_t bit = code_ >= range_ ? 1u : 0u;
+      if (bit) code_ -= range_;
+      value = (value << 1) | bit;
+      while (range_ < (1u << 24)) {
+        range_ <<= 8;
+        code_ = (code_ << 8) | Next();
+      }
+      if (code_ >= range_) corrupt_ = true;
+    }
+    return value;
+  }
   // True once the decoder needed a byte past the end (Truncated()) or saw a state no
   // encoder produces (Corrupt()).
   bool Failed() const { return failed_ || corrupt_; }

@@ -15,6 +15,16 @@ DecimationMesh::DecimationMesh(uint32_t vertex_count, const uint32_t* indices, s
   birth_.reserve(triangle_count);
   death_.reserve(triangle_count);
   slot_.reserve(triangle_count);
+  // Exact list sizes first: one allocation per vertex instead of a growth sequence (this
+  // constructor is a large part of a decoder's setup).
+  std::vector<uint32_t> count(vertex_count, 0);
+  for (size_t i = 0; i < 3 * triangle_count; ++i) {
+    const size_t t = i / 3, c = i % 3;
+    const uint32_t u = indices[i];
+    // Counted once per distinct corner, as AddTriangle lists it.
+    if (u < vertex_count && (c == 0 || (u != indices[3 * t] && (c == 1 || u != indices[3 * t + 1])))) count[u]++;
+  }
+  for (uint32_t v = 0; v < vertex_count; ++v) incident_[v].reserve(count[v]);
   for (size_t t = 0; t < triangle_count; ++t) {
     // A degenerate triangle is listed once per distinct vertex, so that vertex can never be
     // removed (its fan is not a simple fan), whatever its repetition.
@@ -372,18 +382,26 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
   const Fans fans(mesh);
   EdgeTable edges(mesh);
   CoarseOrder order;
+  order.steps.reserve(n);
+  order.refs.reserve(fans.tris.size() + size_t(2) * n);  // each triangle is one vertex's gate triangle once
   uint32_t previous_root = kNoVertex;
   // Candidates by (most parallelograms, most decoded triangles, lowest index): a min-heap of
   // keys with lazy deletion. An entry is current when its vertex is undecoded, still a
   // candidate and its gate equals the key; the smallest current key is the one a sorted set
   // would give, so the order is that of spec A.7.1 exactly.
-  using Key = std::tuple<int64_t, int64_t, uint32_t>;
+  // The key is packed in one integer, ordered as the triple (-parallelograms, -triangles,
+  // index): both counts are at most a fan's size, and fans above kMaxGateFan are never
+  // counted (hubs enter with 0, 0), so 16 bits each hold them exactly.
+  static_assert(kMaxGateFan < 0xFFFF, "gate counts must fit the packed key");
+  using Key = uint64_t;
   std::priority_queue<Key, std::vector<Key>, std::greater<Key>> candidates;
   std::vector<uint8_t> in_set(n, 0);
   std::vector<uint32_t> touched, far;
-  auto key_of = [&](uint32_t x) { return Key{-int64_t(gates[x].parallelograms), -int64_t(gates[x].triangles), x}; };
+  auto key_of = [&](uint32_t x) {
+    return (Key(0xFFFFu - gates[x].parallelograms) << 48) | (Key(0xFFFFu - gates[x].triangles) << 32) | Key(x);
+  };
   auto current = [&](const Key& k) {
-    const uint32_t x = std::get<2>(k);
+    const uint32_t x = uint32_t(k);
     return !decoded[x] && in_set[x] && key_of(x) == k;
   };
 
@@ -462,7 +480,7 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
   };
   auto next_candidate = [&]() -> uint32_t {
     while (!candidates.empty() && !current(candidates.top())) candidates.pop();
-    return candidates.empty() ? kNoVertex : std::get<2>(candidates.top());
+    return candidates.empty() ? kNoVertex : uint32_t(candidates.top());
   };
 
   std::vector<uint32_t> refs;
