@@ -204,3 +204,53 @@ TEST(DecoderRobustness, ContainerCutAtAnyLengthIsAnError) {
   bytes.push_back(0);
   EXPECT_EQ(mpk_decode_container(bytes.data(), bytes.size(), &d), MPK_ERROR_TRAILING);
 }
+
+TEST(DecoderRobustness, AFailedLevelSectionLeavesTheCoefficientsAsTheyWere) {
+  // LEVEL sections decode in place and restore the rows they wrote when they fail (spec
+  // A.8.4: a section that fails leaves the decoder as it was). For each LEVEL section: the
+  // state after a corrupt copy (its payload cut behind a valid CRC) must equal the state
+  // before it, and the genuine section must then give the clean decode's final values.
+  const Fixture& f = Stream();
+  const auto& secs = f.encoded.sections;
+  const uint32_t V = f.mesh.vertex_count;
+  auto quantized = [&](mpk_decoder* d) {
+    mpk_info info;
+    EXPECT_EQ(mpk_decoder_get_info(d, &info), MPK_OK);
+    std::vector<int32_t> q(size_t(V) * info.basis_count);
+    EXPECT_EQ(mpk_decoder_get_quantized(d, q.data(), q.size()), MPK_OK);
+    return q;
+  };
+  auto open = [&]() {
+    mpk_decoder* d = nullptr;
+    EXPECT_EQ(mpk_decoder_create(secs[0].bytes.data(), secs[0].bytes.size(), f.mesh.triangles.data(),
+                                 f.mesh.triangles.size(), &d),
+              MPK_OK);
+    return std::unique_ptr<mpk_decoder, void (*)(mpk_decoder*)>(d, mpk_decoder_destroy);
+  };
+  auto clean = open();
+  for (size_t i = 1; i < secs.size(); ++i) {
+    ASSERT_EQ(mpk_decoder_add_section(clean.get(), secs[i].bytes.data(), secs[i].bytes.size()), MPK_OK);
+  }
+  const std::vector<int32_t> expected = quantized(clean.get());
+  size_t level_sections = 0;
+  for (size_t which = 1; which < secs.size(); ++which) {
+    if (secs[which].bytes[0] != kSectionLevel) continue;
+    ++level_sections;
+    auto d = open();
+    for (size_t i = 1; i < which; ++i) {
+      ASSERT_EQ(mpk_decoder_add_section(d.get(), secs[i].bytes.data(), secs[i].bytes.size()), MPK_OK);
+    }
+    const std::vector<int32_t> before = quantized(d.get());
+    const auto& s = secs[which].bytes;
+    // Cut late in the payload, so that most of the level's vertices are written first.
+    std::vector<uint8_t> payload(s.begin() + 2, s.end() - 4 - std::ptrdiff_t((s.size() - 6) / 8));
+    const auto cut = FrameSection(s[0], s[1], payload);
+    ASSERT_NE(mpk_decoder_add_section(d.get(), cut.data(), cut.size()), MPK_OK) << "section " << which;
+    EXPECT_EQ(quantized(d.get()), before) << "section " << which;
+    for (size_t i = which; i < secs.size(); ++i) {
+      ASSERT_EQ(mpk_decoder_add_section(d.get(), secs[i].bytes.data(), secs[i].bytes.size()), MPK_OK);
+    }
+    EXPECT_EQ(quantized(d.get()), expected) << "section " << which;
+  }
+  EXPECT_GE(level_sections, 1u);  // the fixture asks for up to 3 levels
+}

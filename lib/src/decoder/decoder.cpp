@@ -31,7 +31,12 @@ struct mpk_decoder {
   std::vector<LevelRecord> levels;  // levels[s - 1]: step s
   CoarseOrder coarse_order;
 
-  std::vector<int32_t> q;         // V x K quantized coefficients, current best
+  // V x K quantized coefficients, current best. The rows of the levels 1 .. unrefined_from
+  // are stale until Materialize() predicts them (spec A.8.5): a loader that adds every
+  // section before reading pays that prediction once, not after each LEVEL section. No
+  // LEVEL section reads those rows (its links lie in M_s, A.8.3).
+  mutable std::vector<int32_t> q;
+  mutable uint32_t unrefined_from = 0;
   std::vector<int32_t> residual;  // V x K decoded residuals (zero where not yet refined)
   uint32_t refined = 0;
   // The residual context model carries over from COARSE through the LEVEL sections.
@@ -76,6 +81,18 @@ void PredictUnrefined(uint32_t first_unrefined_step, const std::vector<LevelReco
       }
     }
   }
+}
+
+// Brings q to the state A.8.5 defines after the sections decoded so far.
+mpk_result Materialize(const mpk_decoder* d) {
+  if (d->unrefined_from == 0) return MPK_OK;
+  try {
+    PredictUnrefined(d->unrefined_from, d->levels, d->K(), &d->q);
+  } catch (const std::bad_alloc&) {
+    return MPK_ERROR_MEMORY;  // q is unchanged but for rows that are re-predicted anyway
+  }
+  d->unrefined_from = 0;
+  return MPK_OK;
 }
 
 mpk_result AddConnectivity(mpk_decoder* d, const SectionView& s) {
@@ -174,9 +191,9 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
     return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
                 dec.Failed() ? "COARSE: range-coded data ends early or is corrupt" : "COARSE: bytes left after the last vertex");
   }
-  PredictUnrefined(d->header.level_count, d->levels, K, &q);
   d->model = std::move(model_ptr);
   d->q = std::move(q);
+  d->unrefined_from = d->header.level_count;
   d->residual = std::move(res);
   d->refined = 0;
   return MPK_OK;
@@ -189,7 +206,6 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     return Fail(d, MPK_ERROR_ORDER,
                 "LEVEL: section refines level " + std::to_string(s.index) + ", expected level " + std::to_string(step));
   }
-  std::vector<int32_t> q = d->q, res = d->residual;
   const LevelRecord& rec = d->levels[step - 1];
   if (s.payload_size < 1) return Fail(d, MPK_ERROR_TRUNCATED, "LEVEL " + std::to_string(step) + ": no predictor byte");
   const int alpha = s.payload[0];
@@ -199,6 +215,26 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
   // The mesh this level is re-inserted into: the one after `step` decimation steps.
   Adjacency coarser;
   if (alpha != 0) coarser = BuildAdjacency(d->V(), d->mesh->TrianglesAtStep(step));
+  // Decoded in place. The section writes only the rows of the vertices it re-inserts, so
+  // those rows are what a failure restores (the section leaves the decoder as it was).
+  std::vector<int32_t>& q = d->q;
+  std::vector<int32_t>& res = d->residual;
+  std::vector<int32_t> saved_q, saved_res;
+  saved_q.reserve(rec.vertices.size() * K);
+  saved_res.reserve(rec.vertices.size() * K);
+  for (uint32_t v : rec.vertices) {
+    saved_q.insert(saved_q.end(), q.begin() + std::ptrdiff_t(size_t(v) * K), q.begin() + std::ptrdiff_t(size_t(v + 1) * K));
+    saved_res.insert(saved_res.end(), res.begin() + std::ptrdiff_t(size_t(v) * K),
+                     res.begin() + std::ptrdiff_t(size_t(v + 1) * K));
+  }
+  auto fail = [&](int code, const std::string& message) {
+    for (size_t i = 0; i < rec.vertices.size(); ++i) {
+      std::copy_n(saved_q.data() + i * K, K, q.data() + size_t(rec.vertices[i]) * K);
+      std::copy_n(saved_res.data() + i * K, K, res.data() + size_t(rec.vertices[i]) * K);
+    }
+    return Fail(d, code, message);
+  };
+  LevelLaplacians laplacians(coarser, q.data(), K, d->V(), alpha ? rec.links.size() : 0);
   RangeDecoder dec(s.payload + 1, s.payload_size - 1);
   auto model_ptr = std::make_unique<CoefficientModel>(*d->model);
   CoefficientModel& model = *model_ptr;
@@ -209,32 +245,30 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     const uint32_t v = rec.vertices[i];
     const uint32_t* link = rec.links.data() + rec.link_offsets[i];
     const uint32_t n = rec.link_offsets[i + 1] - rec.link_offsets[i];
-    PredictLevel(link, n, q.data(), K, coarser, alpha, pred.data());
+    PredictLevel(link, n, q.data(), K, &laplacians, alpha, pred.data());
     refs.resize(n);
     for (uint32_t j = 0; j < n; ++j) refs[j] = res.data() + size_t(link[j]) * K;
     int32_t* r = res.data() + size_t(v) * K;
     if (!model.Decode(&dec, kind, r, refs.data(), int(n))) {
-      return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
+      return fail(dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
                   "LEVEL " + std::to_string(step) + ": residuals end early or are corrupt at vertex " + std::to_string(v));
     }
     int32_t* out = q.data() + size_t(v) * K;
     for (uint32_t k = 0; k < K; ++k) {
       int64_t value = pred[k] + r[k];
       if (value > kMaxQuantized || value < -kMaxQuantized) {
-        return Fail(d, MPK_ERROR_CORRUPT,
+        return fail(MPK_ERROR_CORRUPT,
                     "LEVEL " + std::to_string(step) + ": coefficient out of range at vertex " + std::to_string(v));
       }
       out[k] = int32_t(value);
     }
   }
   if (!dec.AtExactEnd()) {
-    return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
+    return fail(dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
                 "LEVEL " + std::to_string(step) + (dec.Failed() ? ": range-coded data ends early or is corrupt" : ": bytes left after the last vertex"));
   }
-  if (step > 1) PredictUnrefined(step - 1, d->levels, K, &q);
   d->model = std::move(model_ptr);
-  d->q = std::move(q);
-  d->residual = std::move(res);
+  d->unrefined_from = step - 1;
   d->refined++;
   return MPK_OK;
 }
@@ -371,6 +405,7 @@ mpk_result mpk_decoder_get_basis(const mpk_decoder* d, float* mean, float* basis
 mpk_result mpk_decoder_get_coefficients(const mpk_decoder* d, float* dst, size_t stride) {
   if (d == nullptr) return MPK_ERROR_ARGUMENT;
   if (!d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (mpk_result m = Materialize(d)) return m;
   const uint32_t K = d->K();
   if (dst == nullptr || stride < K) return MPK_ERROR_ARGUMENT;
   const float step = d->header.step;
@@ -384,6 +419,7 @@ mpk_result mpk_decoder_get_coefficients(const mpk_decoder* d, float* dst, size_t
 mpk_result mpk_decoder_get_quantized(const mpk_decoder* d, int32_t* dst, size_t count) {
   if (d == nullptr) return MPK_ERROR_ARGUMENT;
   if (!d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (mpk_result m = Materialize(d)) return m;
   if (dst == nullptr || count < d->q.size()) return MPK_ERROR_ARGUMENT;
   std::memcpy(dst, d->q.data(), d->q.size() * sizeof(int32_t));
   return MPK_OK;
@@ -392,6 +428,7 @@ mpk_result mpk_decoder_get_quantized(const mpk_decoder* d, int32_t* dst, size_t 
 mpk_result mpk_decoder_get_positions(const mpk_decoder* d, uint32_t frame, float* dst, size_t stride) {
   if (d == nullptr) return MPK_ERROR_ARGUMENT;
   if (!d->CoarseDone()) return MPK_ERROR_ORDER;
+  if (mpk_result m = Materialize(d)) return m;
   if (dst == nullptr || stride < 3 || frame >= d->header.frame_count) return MPK_ERROR_ARGUMENT;
   const uint32_t K = d->K(), F = d->header.frame_count;
   // The frame's slice of the basis, scaled by the step, so that positions are

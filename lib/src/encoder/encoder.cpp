@@ -309,7 +309,7 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
     const int kind = step == 1 ? kResidualFinest : kResidualLevel;
     // Each correction strength is tried; the smallest section is kept (spec A.8.3). A try
     // writes only the rows of this level's vertices, so those rows are all that is saved.
-    const Adjacency& coarser = an.AdjacencyAfter(step);
+    LevelLaplacians laplacians(an.AdjacencyAfter(step), q.data(), K, an.V, rec.links.size());
     std::vector<uint8_t> best_payload;
     std::vector<int32_t> best_rows_q, best_rows_res;
     std::unique_ptr<CoefficientModel> best_model;
@@ -323,7 +323,7 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
         const uint32_t v = rec.vertices[i];
         const uint32_t* link = rec.links.data() + rec.link_offsets[i];
         const uint32_t m = rec.link_offsets[i + 1] - rec.link_offsets[i];
-        PredictLevel(link, m, q.data(), K, coarser, alpha, pred.data());
+        PredictLevel(link, m, q.data(), K, &laplacians, alpha, pred.data());
         int32_t* rv = res.data() + size_t(v) * K;
         refs.resize(m);
         for (uint32_t j = 0; j < m; ++j) refs[j] = res.data() + size_t(link[j]) * K;
