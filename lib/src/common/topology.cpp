@@ -373,6 +373,75 @@ Gate Evaluate(const DecimationMesh& mesh, const Fans& fans, const EdgeTable& edg
   return g;
 }
 
+// A binary min-heap of packed keys (the vertex in the low 32 bits, so keys are distinct)
+// with at most one entry per vertex: Set inserts or moves a vertex's entry, Erase removes
+// it. It holds only the current frontier, where lazy deletion held every stale key too.
+class FrontierHeap {
+ public:
+  explicit FrontierHeap(uint32_t vertex_count) : pos_(vertex_count, kAbsent) {}
+  bool empty() const { return heap_.empty(); }
+  uint64_t top() const { return heap_[0]; }
+  void Set(uint64_t key) {
+    const uint32_t x = uint32_t(key);
+    const uint32_t i = pos_[x];
+    if (i == kAbsent) {
+      heap_.push_back(key);
+      Up(uint32_t(heap_.size() - 1));
+      return;
+    }
+    const uint64_t old = heap_[i];
+    heap_[i] = key;
+    if (key < old) {
+      Up(i);
+    } else {
+      Down(i);
+    }
+  }
+  void Erase(uint32_t x) {
+    const uint32_t i = pos_[x];
+    if (i == kAbsent) return;
+    pos_[x] = kAbsent;
+    const uint64_t last = heap_.back();
+    heap_.pop_back();
+    if (i == heap_.size()) return;
+    heap_[i] = last;
+    Up(i);
+    Down(pos_[uint32_t(last)]);
+  }
+
+ private:
+  static constexpr uint32_t kAbsent = 0xFFFFFFFFu;
+  void Place(uint32_t i, uint64_t key) {
+    heap_[i] = key;
+    pos_[uint32_t(key)] = i;
+  }
+  void Up(uint32_t i) {
+    const uint64_t key = heap_[i];
+    while (i > 0) {
+      const uint32_t parent = (i - 1) / 2;
+      if (heap_[parent] < key) break;
+      Place(i, heap_[parent]);
+      i = parent;
+    }
+    Place(i, key);
+  }
+  void Down(uint32_t i) {
+    const uint64_t key = heap_[i];
+    const size_t size = heap_.size();
+    for (;;) {
+      size_t child = 2 * size_t(i) + 1;
+      if (child >= size) break;
+      if (child + 1 < size && heap_[child + 1] < heap_[child]) ++child;
+      if (key < heap_[child]) break;
+      Place(i, heap_[child]);
+      i = uint32_t(child);
+    }
+    Place(i, key);
+  }
+  std::vector<uint64_t> heap_;
+  std::vector<uint32_t> pos_;  // per vertex: its index in heap_, or kAbsent
+};
+
 }  // namespace
 
 CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
@@ -385,24 +454,19 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
   order.steps.reserve(n);
   order.refs.reserve(fans.tris.size() + size_t(2) * n);  // each triangle is one vertex's gate triangle once
   uint32_t previous_root = kNoVertex;
-  // Candidates by (most parallelograms, most decoded triangles, lowest index): a min-heap of
-  // keys with lazy deletion. An entry is current when its vertex is undecoded, still a
-  // candidate and its gate equals the key; the smallest current key is the one a sorted set
-  // would give, so the order is that of spec A.7.1 exactly.
-  // The key is packed in one integer, ordered as the triple (-parallelograms, -triangles,
-  // index): both counts are at most a fan's size, and fans above kMaxGateFan are never
-  // counted (hubs enter with 0, 0), so 16 bits each hold them exactly.
+  // Candidates by (most parallelograms, most decoded triangles, lowest index): the smallest
+  // key of a min-heap holding one entry per candidate, moved whenever its gate changes, so
+  // the order is that of spec A.7.1 exactly. The key is packed in one integer, ordered as
+  // the triple (-parallelograms, -triangles, index): both counts are at most a fan's size,
+  // and fans above kMaxGateFan are never counted (hubs enter with 0, 0), so 16 bits each
+  // hold them exactly.
   static_assert(kMaxGateFan < 0xFFFF, "gate counts must fit the packed key");
   using Key = uint64_t;
-  std::priority_queue<Key, std::vector<Key>, std::greater<Key>> candidates;
+  FrontierHeap candidates(n);
   std::vector<uint8_t> in_set(n, 0);
   std::vector<uint32_t> touched, far;
   auto key_of = [&](uint32_t x) {
     return (Key(0xFFFFu - gates[x].parallelograms) << 48) | (Key(0xFFFFu - gates[x].triangles) << 32) | Key(x);
-  };
-  auto current = [&](const Key& k) {
-    const uint32_t x = uint32_t(k);
-    return !decoded[x] && in_set[x] && key_of(x) == k;
   };
 
   // Decoding u changes the gates of its neighbours (u as a or b: their gate triangles), and,
@@ -437,6 +501,7 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
     order.steps.push_back(s);
     decoded[u] = 1;
     in_set[u] = 0;
+    candidates.Erase(u);
     touched.clear();
     far.clear();
     ++round;
@@ -467,21 +532,22 @@ CoarseOrder TraverseCoarse(const DecimationMesh& mesh) {
     for (uint32_t x : far) {
       if (decoded[x]) continue;
       in_set[x] = gates[x].triangles > 0;
-      if (in_set[x]) candidates.push(key_of(x));
+      if (in_set[x]) {
+        candidates.Set(key_of(x));
+      } else {
+        candidates.Erase(x);
+      }
     }
     // Hubs enter, at the lowest priority, once a neighbour is decoded.
     for (uint32_t v : touched) {
       if (!decoded[v] && !in_set[v]) {
         gates[v] = Gate{0, 0};
         in_set[v] = 1;
-        candidates.push(key_of(v));
+        candidates.Set(key_of(v));
       }
     }
   };
-  auto next_candidate = [&]() -> uint32_t {
-    while (!candidates.empty() && !current(candidates.top())) candidates.pop();
-    return candidates.empty() ? kNoVertex : uint32_t(candidates.top());
-  };
+  auto next_candidate = [&]() -> uint32_t { return candidates.empty() ? kNoVertex : uint32_t(candidates.top()); };
 
   std::vector<uint32_t> refs;
   for (uint32_t root = 0; root < n; ++root) {
