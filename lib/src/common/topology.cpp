@@ -146,8 +146,15 @@ bool DecimationMesh::PlanRemoval(uint32_t v, RemovalPlan* plan) const {
   }
   plan->cycle.clear();
   plan->fill.clear();
+  // Following the edges from the smallest start must visit every index once and close:
+  // a revisit before n steps means several cycles (or a walk into one), an end that starts
+  // nothing means an open link. From-values are distinct (checked above), so a visit of
+  // all n indices is a cycle through n distinct vertices.
+  bool seen[kMaxRemovableDegree] = {};
   size_t cur = start;
   for (size_t step = 0; step < n; ++step) {
+    if (seen[cur]) return false;
+    seen[cur] = true;
     plan->cycle.push_back(from[cur]);
     uint32_t next = to[cur];
     size_t found = n;
@@ -160,22 +167,20 @@ bool DecimationMesh::PlanRemoval(uint32_t v, RemovalPlan* plan) const {
     if (found == n) return false;  // an end that starts nothing: not closed
     cur = found;
   }
-  if (cur != start) return false;  // the walk closed early: several cycles
-  // The walk must close exactly after n steps (checked above) with all vertices distinct.
-  {
-    std::vector<uint32_t> sorted = plan->cycle;
-    std::sort(sorted.begin(), sorted.end());
-    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return false;
-  }
+  if (cur != start) return false;  // the walk did not close where it started
 
   // Ear cutting by the degree rule, paper equation (2): the tip maximising
   // deg(tip) - deg(left) - deg(right), ties to the lowest vertex index. A tip whose
   // diagonal left-right is already an edge of the mesh is not a candidate (spec A.6.2).
-  std::vector<uint32_t> poly = plan->cycle;
-  std::vector<int32_t> deg(poly.size());
-  for (size_t i = 0; i < poly.size(); ++i) deg[i] = int32_t(Degree(poly[i])) - 1;
-  while (poly.size() > 3) {
-    const size_t m = poly.size();
+  // Fixed arrays: this runs for every candidate vertex of every step.
+  uint32_t poly[kMaxRemovableDegree];
+  int32_t deg[kMaxRemovableDegree];
+  size_t m = plan->cycle.size();
+  for (size_t i = 0; i < m; ++i) {
+    poly[i] = plan->cycle[i];
+    deg[i] = int32_t(Degree(poly[i])) - 1;
+  }
+  while (m > 3) {
     size_t best = m;
     int32_t best_score = 0;
     for (size_t i = 0; i < m; ++i) {
@@ -192,8 +197,11 @@ bool DecimationMesh::PlanRemoval(uint32_t v, RemovalPlan* plan) const {
     plan->fill.push_back({poly[l], poly[best], poly[r]});
     deg[l]++;
     deg[r]++;
-    poly.erase(poly.begin() + std::ptrdiff_t(best));
-    deg.erase(deg.begin() + std::ptrdiff_t(best));
+    for (size_t i = best; i + 1 < m; ++i) {
+      poly[i] = poly[i + 1];
+      deg[i] = deg[i + 1];
+    }
+    --m;
   }
   if (plan->cycle.size() == 3) {
     // A fan of three closes with the face of its link; that face must not exist already
