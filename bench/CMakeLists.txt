@@ -2,6 +2,9 @@
 add_executable(codec_bench codec_bench.cpp)
 target_link_libraries(codec_bench PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
 target_compile_options(codec_bench PRIVATE ${MORPHPACK_WARNINGS})
+add_executable(decode_sections decode_sections.cpp)
+target_link_libraries(decode_sections PRIVATE morphpack_encoder morphpack_io)
+target_compile_options(decode_sections PRIVATE ${MORPHPACK_WARNINGS})
 
 # Peer benchmark (issue 5): peer_tool prepares inputs for gltfpack, Draco and zstd, decodes their
 # outputs back to frames in the original vertex order and measures them with the project's
