@@ -227,13 +227,23 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     saved_res.insert(saved_res.end(), res.begin() + std::ptrdiff_t(size_t(v) * K),
                      res.begin() + std::ptrdiff_t(size_t(v + 1) * K));
   }
-  auto fail = [&](int code, const std::string& message) {
-    for (size_t i = 0; i < rec.vertices.size(); ++i) {
-      std::copy_n(saved_q.data() + i * K, K, q.data() + size_t(rec.vertices[i]) * K);
-      std::copy_n(saved_res.data() + i * K, K, res.data() + size_t(rec.vertices[i]) * K);
+  // Restores the rows on every way out but success, an exception (out of memory) included.
+  struct RowGuard {
+    const std::vector<uint32_t>& vertices;
+    const std::vector<int32_t>& saved_q;
+    const std::vector<int32_t>& saved_res;
+    std::vector<int32_t>& q;
+    std::vector<int32_t>& res;
+    uint32_t K;
+    bool committed = false;
+    ~RowGuard() {
+      if (committed) return;
+      for (size_t i = 0; i < vertices.size(); ++i) {
+        std::copy_n(saved_q.data() + i * K, K, q.data() + size_t(vertices[i]) * K);
+        std::copy_n(saved_res.data() + i * K, K, res.data() + size_t(vertices[i]) * K);
+      }
     }
-    return Fail(d, code, message);
-  };
+  } guard{rec.vertices, saved_q, saved_res, q, res, K};
   LevelLaplacians laplacians(coarser, q.data(), K, d->V(), alpha ? rec.links.size() : 0);
   RangeDecoder dec(s.payload + 1, s.payload_size - 1);
   auto model_ptr = std::make_unique<CoefficientModel>(*d->model);
@@ -250,23 +260,24 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     for (uint32_t j = 0; j < n; ++j) refs[j] = res.data() + size_t(link[j]) * K;
     int32_t* r = res.data() + size_t(v) * K;
     if (!model.Decode(&dec, kind, r, refs.data(), int(n))) {
-      return fail(dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
+      return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
                   "LEVEL " + std::to_string(step) + ": residuals end early or are corrupt at vertex " + std::to_string(v));
     }
     int32_t* out = q.data() + size_t(v) * K;
     for (uint32_t k = 0; k < K; ++k) {
       int64_t value = pred[k] + r[k];
       if (value > kMaxQuantized || value < -kMaxQuantized) {
-        return fail(MPK_ERROR_CORRUPT,
+        return Fail(d, MPK_ERROR_CORRUPT,
                     "LEVEL " + std::to_string(step) + ": coefficient out of range at vertex " + std::to_string(v));
       }
       out[k] = int32_t(value);
     }
   }
   if (!dec.AtExactEnd()) {
-    return fail(dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
+    return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
                 "LEVEL " + std::to_string(step) + (dec.Failed() ? ": range-coded data ends early or is corrupt" : ": bytes left after the last vertex"));
   }
+  guard.committed = true;
   d->model = std::move(model_ptr);
   d->unrefined_from = step - 1;
   d->refined++;
