@@ -25,6 +25,9 @@
 //        morphpack through the library, encoded as pack --required ships it (CONNECTIVITY
 //        section): stream bytes, decode time (connectivity included) to basis + coefficients
 //        and to positions, errors
+//   peer_tool mpk-glb FILE.glb [--reps N]
+//        the shipped file's decode: every mesh's EXT_morph_pca_compression stream, read from its
+//        buffer views, through the C API to basis + coefficients (the loader's call), median of N
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -1218,12 +1221,69 @@ int CmdMpk(const Args& a) {
   return 0;
 }
 
+// The decode a loader makes of the file `morphpack pack --required` ships: each mesh's
+// EXT_morph_pca_compression sections from their buffer views (spec section 4: HEADER,
+// CONNECTIVITY, BASIS, GROUPING, COARSE, LEVEL n..1), through mpk_decoder_* to basis and
+// coefficients. A mesh whose stream carries no CONNECTIVITY section (its triangles come from
+// the glTF accessors and vertex maps) is counted as skipped, not timed.
+int CmdMpkGlb(const Args& a) {
+  if (a.pos.size() != 1) Die("mpk-glb FILE.glb [--reps N]");
+  Gltf g;
+  LoadGltf(a.pos[0], &g);
+  const int reps = std::max(1, std::atoi(a.get("--reps", "5").c_str()));
+  std::vector<double> times(size_t(reps), 0.0);
+  size_t timed = 0, skipped = 0;
+  const json meshes = g.j.value("meshes", json::array());
+  for (const json& m : meshes) {
+    const json* ext = Ext(m, "EXT_morph_pca_compression");
+    if (ext == nullptr) continue;
+    const json& sec = (*ext)["sections"];
+    if (!sec.contains("connectivity")) {
+      skipped++;
+      continue;
+    }
+    std::vector<const std::vector<uint8_t>*> parts;
+    auto view = [&](const json& id) {
+      const size_t i = id.get<size_t>();
+      if (i >= g.views.size()) Die(a.pos[0] + ": section buffer view " + std::to_string(i) + " does not exist");
+      parts.push_back(&g.views[i]);
+    };
+    for (const char* name : {"header", "connectivity", "basis", "grouping", "coarse"}) view(sec[name]);
+    for (const json& id : sec.value("levels", json::array())) view(id);
+    const uint32_t K = (*ext)["basisCount"].get<uint32_t>(), F = (*ext)["frameCount"].get<uint32_t>(),
+                   V = (*ext)["vertexCount"].get<uint32_t>();
+    std::vector<float> mean(3 * size_t(F)), basis(mean.size() * K), coef(size_t(V) * K);
+    for (int r = 0; r < reps; ++r) {
+      const double t0 = Now();
+      mpk_decoder* dec = nullptr;
+      if (mpk_decoder_create(parts[0]->data(), parts[0]->size(), nullptr, 0, &dec) != MPK_OK)
+        Die(a.pos[0] + ": mpk_decoder_create failed");
+      for (size_t i = 1; i < parts.size(); ++i)
+        if (mpk_decoder_add_section(dec, parts[i]->data(), parts[i]->size()) != MPK_OK)
+          Die(a.pos[0] + ": mpk_decoder_add_section: " + mpk_decoder_last_message(dec));
+      if (mpk_decoder_get_basis(dec, mean.data(), basis.data()) != MPK_OK ||
+          mpk_decoder_get_coefficients(dec, coef.data(), K) != MPK_OK)
+        Die(a.pos[0] + ": the decoded stream has no basis or coefficients");
+      mpk_decoder_destroy(dec);
+      times[size_t(r)] += Now() - t0;
+    }
+    timed++;
+  }
+  json j;
+  j["decode_s"] = timed ? json(Median(times)) : json(nullptr);
+  j["decode_reps"] = reps;
+  j["meshes_timed"] = timed;
+  j["meshes_skipped"] = skipped;
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
-                 "usage: peer_tool prepare|write-gltf|write-raw|check-raw|eval-draco|eval-gltf|eval-frames|mpk ...\n"
+                 "usage: peer_tool prepare|write-gltf|write-raw|check-raw|eval-draco|eval-gltf|eval-frames|mpk|mpk-glb ...\n"
                  "(see the comment at the top of bench/peer_tool.cpp)\n");
     return 2;
   }
@@ -1239,6 +1299,7 @@ int main(int argc, char** argv) {
   if (cmd == "eval-gltf") return CmdEvalGltf(a);
   if (cmd == "eval-frames") return CmdEvalFrames(a);
   if (cmd == "mpk") return CmdMpk(a);
+  if (cmd == "mpk-glb") return CmdMpkGlb(a);
   std::fprintf(stderr, "peer_tool: unknown command %s\n", cmd.c_str());
   return 2;
 }

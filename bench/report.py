@@ -300,17 +300,23 @@ def main():
     # decode-time comparison
     L.append("## Decode time at equal KG (morphpack's library call against meshoptimizer's decode of the gltfpack file)")
     L.append("")
-    L.append("| sequence | KG | morphpack to basis + coefficients (ms) | morphpack to all positions (ms) | gltfpack: meshopt decode (ms), interpolated | Draco, all frames (ms), interpolated |")
-    L.append("| --- | --- | --- | --- | --- | --- |")
+    L.append("The shipped .glb column times the file `morphpack pack --required` writes (its own K and "
+             "level count, read from its buffer views: `peer_tool mpk-glb`); the library columns time the "
+             "library row's stream (chosen without the JSON cost per basis vector, so K and levels can differ). "
+             "n/a for the glTF samples: their welded meshes carry the triangles outside the stream.")
+    L.append("")
+    L.append("| sequence | KG | morphpack .glb (shipped) to basis + coefficients (ms) | morphpack library row to basis + coefficients (ms) | morphpack to all positions (ms) | gltfpack: meshopt decode (ms), interpolated | Draco, all frames (ms), interpolated |")
+    L.append("| --- | --- | --- | --- | --- | --- | --- |")
     for s in plotted:
         rs = by[s]
         for kg in KG_POINTS:
+            glb = interp(curve(rs, "morphpack-glb", "decode_s"), kg)
             mpd = interp(curve(rs, "morphpack-stream", "decode_s"), kg)
             mpp = interp(curve(rs, "morphpack-stream", "decode_positions_s"), kg)
             gpd = interp(curve(rs, "gltfpack", "decode_s"), kg)
             drd = interp(curve(rs, "draco", "decode_s"), kg)
             ms = lambda x: fmt(x * 1000 if x is not None else None, 2)
-            L.append("| %s | %g | %s | %s | %s | %s |" % (s, kg, ms(mpd), ms(mpp), ms(gpd), ms(drd)))
+            L.append("| %s | %g | %s | %s | %s | %s | %s |" % (s, kg, ms(glb), ms(mpd), ms(mpp), ms(gpd), ms(drd)))
     L.append("")
     # encode (pack) times near KG 0.1428
     L.append("## Pack time and peak memory near KG 0.1428")

@@ -284,6 +284,16 @@ class Bench:
                     rec["bpfv_stream_conn"] = 8.0 * (rec["stream_bytes"] + conn) / fvg
             if len(ms) > 1:
                 rec["kg_per_mesh"] = [m.get("kgError") for m in ms]
+            if kg in (0.1428, 0.5) and self.peer:
+                # The decode of the file itself (the loader's call on its buffer views), where the
+                # decode table reads it; meshes without a CONNECTIVITY section are not timed.
+                try:
+                    dj = json_lines(run_timed([self.peer, "mpk-glb", out, "--reps", str(self.a.reps)])[0])[0]
+                    if dj.get("decode_s") is not None:
+                        rec["decode_s"] = dj["decode_s"]
+                        rec["decode_note"] = "mpk_decoder_* on the .glb's stream, to basis + coefficients"
+                except (RuntimeError, ValueError, IndexError) as e:
+                    log("  peer_tool mpk-glb failed: %s" % e)
             self.add(seq, rec)
         if os.path.exists(out):
             os.remove(out)

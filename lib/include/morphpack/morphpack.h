@@ -93,7 +93,10 @@ uint32_t mpk_decoder_levels_refined(const mpk_decoder* decoder);
 mpk_result mpk_decoder_get_basis(const mpk_decoder* decoder, float* mean, float* basis);
 
 /* Per-vertex PCA coefficients, K floats per vertex, vertex v at dst + v*stride (stride in
- * floats, >= K). Valid after COARSE. */
+ * floats, >= K). Valid after COARSE. Before the last LEVEL section, the vertices of the levels
+ * not yet received hold their predictions (spec A.8.5); the first coefficient, quantized or
+ * position query after a section computes them (so a loader that adds every section before
+ * its first query never pays for them), and can then also return MPK_ERROR_MEMORY. */
 mpk_result mpk_decoder_get_coefficients(const mpk_decoder* decoder, float* dst, size_t stride);
 
 /* The quantized integer coefficients (V*K int32, vertex-major): the values a conforming
