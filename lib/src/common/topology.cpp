@@ -10,30 +10,52 @@
 namespace morphpack {
 
 DecimationMesh::DecimationMesh(uint32_t vertex_count, const uint32_t* indices, size_t triangle_count)
-    : incident_(vertex_count), alive_vertex_(vertex_count, 1) {
+    : vertex_count_(vertex_count), alive_vertex_(vertex_count, 1) {
   triangles_.reserve(triangle_count);
   birth_.reserve(triangle_count);
   death_.reserve(triangle_count);
-  slot_.reserve(triangle_count);
-  // Exact list sizes first: one allocation per vertex instead of a growth sequence (this
-  // constructor is a large part of a decoder's setup).
-  std::vector<uint32_t> count(vertex_count, 0);
-  for (size_t i = 0; i < 3 * triangle_count; ++i) {
-    const size_t t = i / 3, c = i % 3;
-    const uint32_t u = indices[i];
-    // Counted once per distinct corner, as AddTriangle lists it.
-    if (u < vertex_count && (c == 0 || (u != indices[3 * t] && (c == 1 || u != indices[3 * t + 1])))) count[u]++;
-  }
-  for (uint32_t v = 0; v < vertex_count; ++v) incident_[v].reserve(count[v]);
   for (size_t t = 0; t < triangle_count; ++t) {
-    // A degenerate triangle is listed once per distinct vertex, so that vertex can never be
-    // removed (its fan is not a simple fan), whatever its repetition.
     AddTriangle({indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]}, 0);
   }
 }
 
+void DecimationMesh::EnsureIncident() const {
+  if (incident_ready_) return;
+  // Built on first use: a stream without levels only traverses the mesh (TraverseCoarse
+  // reads the triangles alone), and a list per vertex is most of this constructor's cost.
+  // Until now no triangle has died (only ApplyRemoval kills, and it asks for the lists), so
+  // every slot is listed, in ascending order as AddTriangle would have listed it.
+  const uint32_t n = vertex_count_;
+  incident_.assign(n, {});
+  slot_.assign(triangles_.size(), {kAlive, kAlive, kAlive});
+  // Exact list sizes first: one allocation per vertex instead of a growth sequence.
+  std::vector<uint32_t> count(n, 0);
+  for (const Triangle& tri : triangles_) {
+    for (int c = 0; c < 3; ++c) {
+      bool repeated = false;
+      for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
+      if (!repeated && tri[size_t(c)] < n) count[tri[size_t(c)]]++;
+    }
+  }
+  for (uint32_t v = 0; v < n; ++v) incident_[v].reserve(count[v]);
+  for (size_t t = 0; t < triangles_.size(); ++t) {
+    const Triangle& tri = triangles_[t];
+    for (int c = 0; c < 3; ++c) {
+      // A degenerate triangle is listed once per distinct vertex, so that vertex can never be
+      // removed (its fan is not a simple fan), whatever its repetition.
+      bool repeated = false;
+      for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
+      if (repeated) continue;
+      slot_[t][size_t(c)] = uint32_t(incident_[tri[size_t(c)]].size());
+      incident_[tri[size_t(c)]].push_back(uint32_t(t));
+    }
+  }
+  incident_ready_ = true;
+}
+
 void DecimationMesh::EnsureDecimationState() const {
   if (decimation_ready_) return;
+  EnsureIncident();
   // Built on first use: a stream without levels (the common case) never needs degrees or
   // the edge counts, and building them is a large part of a decoder's setup time.
   const uint32_t n = vertex_count();
@@ -68,6 +90,7 @@ void DecimationMesh::AddTriangle(const Triangle& tri, uint32_t step) {
   triangles_.push_back(tri);
   birth_.push_back(step);
   death_.push_back(kAlive);
+  if (!incident_ready_) return;  // EnsureIncident lists it when the lists are first needed
   std::array<uint32_t, 3> slot = {kAlive, kAlive, kAlive};
   for (int c = 0; c < 3; ++c) {
     bool repeated = false;
@@ -265,9 +288,20 @@ struct Fans {
   std::vector<uint32_t> offsets;  // V + 1
   std::vector<uint32_t> tris;
   explicit Fans(const DecimationMesh& mesh) {
+    // Counted from the triangles, not the mesh's incidence lists, so that a stream without
+    // levels never builds those (DecimationMesh::EnsureIncident).
     const uint32_t n = mesh.vertex_count();
     offsets.assign(size_t(n) + 1, 0);
-    for (uint32_t v = 0; v < n; ++v) offsets[v + 1] = offsets[v] + uint32_t(mesh.Incident(v).size());
+    for (size_t t = 0; t < mesh.triangle_slots(); ++t) {
+      if (!mesh.TriangleAlive(t)) continue;
+      const Triangle& tri = mesh.triangle(t);
+      for (int c = 0; c < 3; ++c) {
+        bool repeated = false;
+        for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
+        if (!repeated) offsets[tri[size_t(c)] + 1]++;
+      }
+    }
+    for (uint32_t v = 0; v < n; ++v) offsets[v + 1] += offsets[v];
     tris.resize(offsets[n]);
     std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
     for (size_t t = 0; t < mesh.triangle_slots(); ++t) {

@@ -28,7 +28,7 @@ class DecimationMesh {
   // Triangles with an index >= vertex_count must be rejected by the caller.
   DecimationMesh(uint32_t vertex_count, const uint32_t* indices, size_t triangle_count);
 
-  uint32_t vertex_count() const { return uint32_t(incident_.size()); }
+  uint32_t vertex_count() const { return vertex_count_; }
   bool VertexAlive(uint32_t v) const { return alive_vertex_[v] != 0; }
 
   // Spec A.6.1-A.6.2: v is removable when its alive triangles form one closed, consistently
@@ -45,7 +45,10 @@ class DecimationMesh {
   size_t triangle_slots() const { return triangles_.size(); }
   const Triangle& triangle(size_t t) const { return triangles_[t]; }
   bool TriangleAlive(size_t t) const { return death_[t] == kAlive; }
-  const std::vector<uint32_t>& Incident(uint32_t v) const { return incident_[v]; }
+  const std::vector<uint32_t>& Incident(uint32_t v) const {
+    EnsureIncident();
+    return incident_[v];
+  }
   // Triangles of the mesh after `step` decimation steps (0 = the full mesh).
   std::vector<Triangle> TrianglesAtStep(uint32_t step) const;
 
@@ -56,8 +59,12 @@ class DecimationMesh {
   void Unlink(uint32_t u, uint32_t t);
   std::vector<Triangle> triangles_;
   std::vector<uint32_t> birth_, death_;
-  std::vector<std::vector<uint32_t>> incident_;  // alive triangles per vertex, any order
-  std::vector<std::array<uint32_t, 3>> slot_;     // per triangle corner: its index in incident_
+  uint32_t vertex_count_;
+  // Built by EnsureIncident on first use (a traversal alone never needs them).
+  void EnsureIncident() const;
+  mutable bool incident_ready_ = false;
+  mutable std::vector<std::vector<uint32_t>> incident_;  // alive triangles per vertex, any order
+  mutable std::vector<std::array<uint32_t, 3>> slot_;     // per triangle corner: its index in incident_
   std::vector<uint8_t> alive_vertex_;
   // Decimation state, built by EnsureDecimationState on the first decimation query.
   void EnsureDecimationState() const;
