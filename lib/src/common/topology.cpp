@@ -9,6 +9,22 @@
 
 namespace morphpack {
 
+namespace {
+
+// Calls f(c, vertex) for each corner c of tri whose vertex no earlier corner repeats: a
+// degenerate triangle is listed once per distinct vertex, so that vertex can never be removed
+// (its fan is not a simple fan), whatever its repetition.
+template <class F>
+void ForEachDistinctCorner(const Triangle& tri, F&& f) {
+  for (int c = 0; c < 3; ++c) {
+    bool repeated = false;
+    for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
+    if (!repeated) f(c, tri[size_t(c)]);
+  }
+}
+
+}  // namespace
+
 DecimationMesh::DecimationMesh(uint32_t vertex_count, const uint32_t* indices, size_t triangle_count)
     : vertex_count_(vertex_count), alive_vertex_(vertex_count, 1) {
   triangles_.reserve(triangle_count);
@@ -31,24 +47,16 @@ void DecimationMesh::EnsureIncident() const {
   // Exact list sizes first: one allocation per vertex instead of a growth sequence.
   std::vector<uint32_t> count(n, 0);
   for (const Triangle& tri : triangles_) {
-    for (int c = 0; c < 3; ++c) {
-      bool repeated = false;
-      for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
-      if (!repeated && tri[size_t(c)] < n) count[tri[size_t(c)]]++;
-    }
+    ForEachDistinctCorner(tri, [&](int, uint32_t u) {
+      if (u < n) count[u]++;
+    });
   }
   for (uint32_t v = 0; v < n; ++v) incident_[v].reserve(count[v]);
   for (size_t t = 0; t < triangles_.size(); ++t) {
-    const Triangle& tri = triangles_[t];
-    for (int c = 0; c < 3; ++c) {
-      // A degenerate triangle is listed once per distinct vertex, so that vertex can never be
-      // removed (its fan is not a simple fan), whatever its repetition.
-      bool repeated = false;
-      for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
-      if (repeated) continue;
-      slot_[t][size_t(c)] = uint32_t(incident_[tri[size_t(c)]].size());
-      incident_[tri[size_t(c)]].push_back(uint32_t(t));
-    }
+    ForEachDistinctCorner(triangles_[t], [&](int c, uint32_t u) {
+      slot_[t][size_t(c)] = uint32_t(incident_[u].size());
+      incident_[u].push_back(uint32_t(t));
+    });
   }
   incident_ready_ = true;
 }
@@ -92,13 +100,10 @@ void DecimationMesh::AddTriangle(const Triangle& tri, uint32_t step) {
   death_.push_back(kAlive);
   if (!incident_ready_) return;  // EnsureIncident lists it when the lists are first needed
   std::array<uint32_t, 3> slot = {kAlive, kAlive, kAlive};
-  for (int c = 0; c < 3; ++c) {
-    bool repeated = false;
-    for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
-    if (repeated) continue;
-    slot[size_t(c)] = uint32_t(incident_[tri[size_t(c)]].size());
-    incident_[tri[size_t(c)]].push_back(id);
-  }
+  ForEachDistinctCorner(tri, [&](int c, uint32_t u) {
+    slot[size_t(c)] = uint32_t(incident_[u].size());
+    incident_[u].push_back(id);
+  });
   slot_.push_back(slot);
   if (!decimation_ready_) return;  // EnsureDecimationState counts it when first needed
   for (int e = 0; e < 3; ++e) {
@@ -293,25 +298,14 @@ struct Fans {
     const uint32_t n = mesh.vertex_count();
     offsets.assign(size_t(n) + 1, 0);
     for (size_t t = 0; t < mesh.triangle_slots(); ++t) {
-      if (!mesh.TriangleAlive(t)) continue;
-      const Triangle& tri = mesh.triangle(t);
-      for (int c = 0; c < 3; ++c) {
-        bool repeated = false;
-        for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
-        if (!repeated) offsets[tri[size_t(c)] + 1]++;
-      }
+      if (mesh.TriangleAlive(t)) ForEachDistinctCorner(mesh.triangle(t), [&](int, uint32_t u) { offsets[u + 1]++; });
     }
     for (uint32_t v = 0; v < n; ++v) offsets[v + 1] += offsets[v];
     tris.resize(offsets[n]);
     std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
     for (size_t t = 0; t < mesh.triangle_slots(); ++t) {
       if (!mesh.TriangleAlive(t)) continue;
-      const Triangle& tri = mesh.triangle(t);
-      for (int c = 0; c < 3; ++c) {
-        bool repeated = false;
-        for (int p = 0; p < c; ++p) repeated = repeated || tri[size_t(p)] == tri[size_t(c)];
-        if (!repeated) tris[fill[tri[size_t(c)]]++] = uint32_t(t);
-      }
+      ForEachDistinctCorner(mesh.triangle(t), [&](int, uint32_t u) { tris[fill[u]++] = uint32_t(t); });
     }
   }
   const uint32_t* begin(uint32_t v) const { return tris.data() + offsets[v]; }
