@@ -204,10 +204,14 @@ Adjacency BuildAdjacency(uint32_t vertex_count, const std::vector<Triangle>& tri
 
 LevelLaplacians::LevelLaplacians(const Adjacency& coarser, const int32_t* q, uint32_t K, uint32_t vertex_count,
                                  size_t expected_rows)
-    : coarser_(coarser), q_(q), K_(K), slot_(vertex_count, kNone) {
-  rows_.reserve(std::min<size_t>(expected_rows, vertex_count) * K);
-}
+    : coarser_(coarser), q_(q), K_(K), vertex_count_(vertex_count), expected_rows_(expected_rows) {}
+
 const int64_t* LevelLaplacians::Row(uint32_t u) {
+  if (slot_.empty()) {
+    // Allocated on the first request: a level decoded with alpha = 0 never asks.
+    slot_.assign(vertex_count_, kNone);
+    rows_.reserve(std::min<size_t>(expected_rows_, vertex_count_) * K_);
+  }
   uint32_t slot = slot_[u];
   if (slot == kEmpty) return nullptr;
   if (slot == kNone) {

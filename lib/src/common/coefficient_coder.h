@@ -125,7 +125,9 @@ class LevelLaplacians {
   const Adjacency& coarser_;
   const int32_t* q_;
   uint32_t K_;
-  std::vector<uint32_t> slot_;  // per vertex: its row in rows_, or kNone
+  uint32_t vertex_count_;
+  size_t expected_rows_;
+  std::vector<uint32_t> slot_;  // per vertex: its row in rows_, kNone or kEmpty; built by Row
   std::vector<int64_t> rows_;
   std::vector<int64_t> scratch_;
   static constexpr uint32_t kNone = 0xFFFFFFFFu, kEmpty = 0xFFFFFFFEu;

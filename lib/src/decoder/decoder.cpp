@@ -244,7 +244,7 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
       }
     }
   } guard{rec.vertices, saved_q, saved_res, q, res, K};
-  LevelLaplacians laplacians(coarser, q.data(), K, d->V(), alpha ? rec.links.size() : 0);
+  LevelLaplacians laplacians(coarser, q.data(), K, d->V(), rec.links.size());
   RangeDecoder dec(s.payload + 1, s.payload_size - 1);
   auto model_ptr = std::make_unique<CoefficientModel>(*d->model);
   CoefficientModel& model = *model_ptr;
