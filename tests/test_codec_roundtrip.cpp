@@ -55,8 +55,10 @@ TEST_P(ShapeRoundTrip, DecodedErrorMeetsTheRequestedKGAndMatchesTheReportedOne) 
     ASSERT_EQ(d.frame_count, mesh.frame_count);
     EXPECT_EQ(d.triangles, mesh.triangles);
     double kg = KGError(mesh, d);
-    EXPECT_LE(kg, target * 1.001) << GetParam().name;
-    EXPECT_NEAR(kg, r.stats.kg_error, 1e-3 * target + 1e-4);
+    // The target holds for the decoded positions themselves (spec A.12.8), and the reported
+    // figure is the measured one.
+    EXPECT_LE(kg, target) << GetParam().name;
+    EXPECT_NEAR(kg, r.stats.kg_error, 1e-9 * target);
     EXPECT_GT(kg, target * 0.5) << "search stopped far below the target";
   }
 }
@@ -69,7 +71,53 @@ TEST_P(ShapeRoundTrip, MaxErrorModeMeetsTheBound) {
   EncodeResult r = MustEncode(mesh, o);
   ErrorReport er;
   ASSERT_TRUE(CompareSequences(mesh, MustDecode(r, mesh), &er).ok());
-  EXPECT_LE(er.max_error, 0.002 * 1.001);
+  EXPECT_LE(er.max_error, 0.002);
+  EXPECT_NEAR(er.max_error, r.stats.max_error, 1e-12);
+}
+
+// Meshes of ten vertices, where the binary32 evaluation of the decoder weighs most against
+// the encoder's binary64 error model (fuzz/README.md, F6: KG 0.500002 for a target of 0.5).
+// Every target must hold for the positions the decoder returns, with no tolerance.
+TEST(Codec, TinyMeshesMeetTheirKGTargetInTheDecodedPositions) {
+  uint64_t seed = 12345;
+  auto next = [&seed]() {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return double(seed >> 11) / double(1ull << 53);
+  };
+  int checked = 0;
+  for (int m = 0; m < 24; ++m) {
+    DynamicMesh mesh;
+    mesh.vertex_count = 10;
+    mesh.frame_count = 2 + uint32_t(m % 5);
+    // A strip of eight triangles over the ten vertices (two rows of five).
+    for (uint32_t i = 0; i < 4; ++i) mesh.triangles.insert(mesh.triangles.end(), {i, i + 1, i + 5, i + 1, i + 6, i + 5});
+    // Scales from 1e-3 to 1e3, and an offset up to 300 times the motion: far from the
+    // origin, binary32 positions are coarse against the error budget.
+    const double scale = std::pow(10.0, double(m % 7) - 3.0);
+    const double offset = m % 3 == 0 ? 0.0 : (m % 3 == 1 ? 300.0 : 3000.0);
+    for (uint32_t f = 0; f < mesh.frame_count; ++f) {
+      for (uint32_t v = 0; v < 10; ++v) {
+        mesh.positions.push_back(float(scale * (offset + double(v % 5) + 0.3 * next())));
+        mesh.positions.push_back(float(scale * (offset + double(v / 5) + 0.3 * next())));
+        mesh.positions.push_back(float(scale * (offset + 0.5 * next() + 0.1 * double(f))));
+      }
+    }
+    for (double target : {0.05, 0.5, 2.0, 7.0}) {
+      EncoderOptions o;
+      o.target_kg = target;
+      EncodeResult r;
+      Status st = Encode(mesh, o, &r);
+      if (!st.ok()) {
+        // A target the PCA cannot reach with this few frames is refused, never missed.
+        EXPECT_EQ(st.code, StatusCode::kUnsupported) << st.message;
+        continue;
+      }
+      const double kg = KGError(mesh, MustDecode(r, mesh));
+      EXPECT_LE(kg, target) << "mesh " << m << ", target " << target;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 60);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ShapeRoundTrip, ::testing::ValuesIn(kShapes),

@@ -11,6 +11,7 @@
 #include "common/basis_coder.h"
 #include "common/bitstream.h"
 #include "common/coefficient_coder.h"
+#include "common/evaluate.h"
 #include "common/connectivity_coder.h"
 #include "common/range_coder.h"
 #include "common/topology.h"
@@ -442,14 +443,6 @@ mpk_result mpk_decoder_get_positions(const mpk_decoder* d, uint32_t frame, float
   if (mpk_result m = Materialize(d)) return m;
   if (dst == nullptr || stride < 3 || frame >= d->header.frame_count) return MPK_ERROR_ARGUMENT;
   const uint32_t K = d->K(), F = d->header.frame_count;
-  // The frame's slice of the basis, scaled by the step, so that positions are
-  // mean + sum_k q_vk * (step * B_k(frame)).
-  std::vector<float> slice(size_t(K) * 3);
-  for (uint32_t k = 0; k < K; ++k) {
-    for (uint32_t a = 0; a < 3; ++a) {
-      slice[k * 3 + a] = d->basis[size_t(k) * 3 * F + size_t(a) * F + frame] * d->header.step;
-    }
-  }
   const uint32_t V = d->V();
   try {
     if (!d->blend_valid) {
@@ -464,18 +457,7 @@ mpk_result mpk_decoder_get_positions(const mpk_decoder* d, uint32_t frame, float
     float* x = xyz.data();
     float* y = x + V;
     float* z = y + V;
-    std::fill(x, x + V, d->mean[frame]);
-    std::fill(y, y + V, d->mean[F + frame]);
-    std::fill(z, z + V, d->mean[2 * size_t(F) + frame]);
-    for (uint32_t k = 0; k < K; ++k) {
-      const float* c = d->blend_cache.data() + size_t(k) * V;
-      const float sx = slice[k * 3], sy = slice[k * 3 + 1], sz = slice[k * 3 + 2];
-      for (uint32_t v = 0; v < V; ++v) {
-        x[v] += c[v] * sx;
-        y[v] += c[v] * sy;
-        z[v] += c[v] * sz;
-      }
-    }
+    EvaluateFrame(d->mean.data(), d->basis.data(), d->header.step, d->blend_cache.data(), K, V, F, frame, x, y, z);
     for (uint32_t v = 0; v < V; ++v) {
       float* o = dst + size_t(v) * stride;
       o[0] = x[v];

@@ -15,6 +15,7 @@
 #include "common/bitstream.h"
 #include "common/coefficient_coder.h"
 #include "common/connectivity_coder.h"
+#include "common/evaluate.h"
 #include "common/range_coder.h"
 #include "common/topology.h"
 #include "encoder/decimation.h"
@@ -181,6 +182,63 @@ bool RunTrial(const Analysis& an, uint32_t K, double step, double basis_scale, T
   t->base_error = energy;
   t->valid = true;
   return true;
+}
+
+// The error of the positions the decoder returns for trial t with coefficients q, measured
+// the way `morphpack eval` measures it (spec A.12.8): the positions come from EvaluateFrame,
+// the function mpk_decoder_get_positions runs, and are compared with the input's own
+// positions (KG: consensus definition, the per-frame centroid of the input, in percent;
+// maximum: the largest vertex distance over the input's bounding-box diagonal). The rate
+// control's figures are analytic, in binary64; the decoder's binary32 evaluation can add a
+// few parts per million to them (fuzz/README.md, F6), so the stream is checked against this.
+struct MeasuredError {
+  double kg = 0;         // percent
+  double max_error = 0;  // relative to the bounding-box diagonal
+};
+
+MeasuredError MeasureDecoded(const DynamicMesh& mesh, const Trial& t, const std::vector<int32_t>& q) {
+  const uint32_t V = mesh.vertex_count, F = mesh.frame_count, K = t.K;
+  std::vector<float> mean_hat, basis_hat;
+  DequantizeBasis(t.basis, &mean_hat, &basis_hat);
+  std::vector<float> blend(size_t(K) * V);
+  for (uint32_t v = 0; v < V; ++v) {
+    for (uint32_t k = 0; k < K; ++k) blend[size_t(k) * V + v] = float(q[size_t(v) * K + k]);
+  }
+  std::vector<float> xyz(size_t(V) * 3);
+  float* out[3] = {xyz.data(), xyz.data() + V, xyz.data() + 2 * size_t(V)};
+  double num = 0, den = 0, max_sq = 0;
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = mesh.positions[size_t(a)];
+  for (uint32_t f = 0; f < F; ++f) {
+    EvaluateFrame(mean_hat.data(), basis_hat.data(), float(t.step), blend.data(), K, V, F, f, out[0], out[1], out[2]);
+    const float* p = mesh.frame(f);
+    double centroid[3] = {0, 0, 0};
+    for (uint32_t v = 0; v < V; ++v) {
+      for (int a = 0; a < 3; ++a) centroid[a] += p[3 * size_t(v) + size_t(a)];
+    }
+    for (double& c : centroid) c /= V;
+    for (uint32_t v = 0; v < V; ++v) {
+      double sq = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double x = p[3 * size_t(v) + size_t(a)];
+        const double e = x - double(out[a][v]);
+        const double c = x - centroid[a];
+        sq += e * e;
+        den += c * c;
+        lo[a] = std::min(lo[a], x);
+        hi[a] = std::max(hi[a], x);
+      }
+      num += sq;
+      max_sq = std::max(max_sq, sq);
+    }
+  }
+  double d2 = 0;
+  for (int a = 0; a < 3; ++a) d2 += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+  MeasuredError m;
+  m.kg = num == 0 ? 0.0 : (den == 0 ? std::numeric_limits<double>::infinity() : 100.0 * std::sqrt(num) / std::sqrt(den));
+  const double diag = std::sqrt(d2);
+  m.max_error = max_sq == 0 ? 0.0 : (diag > 0 ? std::sqrt(max_sq) / diag : std::numeric_limits<double>::infinity());
+  return m;
 }
 
 // Maximum vertex error of the decoded result (absolute), by reconstruction.
@@ -663,10 +721,39 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
       return Status::Error(StatusCode::kUnsupported, "no basis size and step meet the requested error");
     }
   }
-  if (best_coded.max_error == 0) best_coded.max_error = MaxError(an, best, best_coded.q);
-
   Progress(options, 0.95, "writing");
   const uint32_t n = best_coded.levels;
+  std::vector<int32_t> q;
+  CoefficientSections cs = EncodeCoefficients(an, best, n, offset, true, &q);
+  MeasuredError measured = MeasureDecoded(mesh, best, q);
+  if (options.rate_control != EncoderOptions::RateControl::kFixed) {
+    // The target holds for the decoded positions, not only for the analytic estimate the
+    // search used (A.12.8): while the measured error is above it, the step shrinks by the
+    // ratio of the two (the error is nearly proportional to the step at this point), at
+    // least by 0.05 %, doubling each round. The 1e-9 margin covers the order of summation
+    // (the caller may measure over another vertex numbering).
+    const bool by_max = options.rate_control == EncoderOptions::RateControl::kMaxError;
+    const double goal = (by_max ? options.max_error : options.target_kg) * (1.0 - 1e-9);
+    double least = 0.0005;
+    for (int round = 0;; ++round) {
+      const double e = by_max ? measured.max_error : measured.kg;
+      if (e <= goal) break;
+      if (round == 10) {
+        return Status::Error(StatusCode::kUnsupported,
+                             std::string("the decoded positions miss the requested ") + (by_max ? "maximum error" : "KG error") +
+                                 " (" + std::to_string(e) + ") even with a step " + std::to_string(best.step));
+      }
+      const double factor = std::min(1.0 - least, goal / e);
+      least *= 2;
+      Trial t;
+      if (!RunTrial(an, best.K, best.step * factor, options.basis_step_scale, &t)) {
+        return Status::Error(StatusCode::kUnsupported, "step too small for the coefficient range after the error check");
+      }
+      best = std::move(t);
+      cs = EncodeCoefficients(an, best, n, offset, true, &q);
+      measured = MeasureDecoded(mesh, best, q);
+    }
+  }
   StreamHeader h;
   h.vertex_count = V;
   h.triangle_count = mesh.triangle_count();
@@ -675,8 +762,6 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
   h.level_count = n;
   h.step = float(best.step);
   for (uint32_t s = 1; s <= n; ++s) h.level_vertex_counts.push_back(uint32_t(an.decimation.levels[s - 1].vertices.size()));
-  std::vector<int32_t> q;
-  CoefficientSections cs = EncodeCoefficients(an, best, n, offset, true, &q);
   result->sections.clear();
   result->sections.push_back({SectionKind::kHeader, 0, WriteHeaderSection(h)});
   result->sections.push_back({SectionKind::kBasis, 0, FrameSection(kSectionBasis, 0, EncodeBasisPayload(best.basis))});
@@ -689,9 +774,9 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
   stats.basis_count = best.K;
   stats.level_count = n;
   stats.step = double(h.step);
-  stats.kg_error = an.kg_denominator > 0 ? 100.0 * std::sqrt(best_coded.error_energy / an.kg_denominator) : 0.0;
+  stats.kg_error = measured.kg;
   stats.bbox_diagonal = an.bbox_diagonal;
-  stats.max_error = an.bbox_diagonal > 0 ? best_coded.max_error / an.bbox_diagonal : 0.0;
+  stats.max_error = measured.max_error;
   stats.level_vertex_counts = h.level_vertex_counts;
   stats.coarse_vertex_count = uint32_t(an.Coarse(n).size());
   stats.header_bytes = result->sections[0].bytes.size();
