@@ -104,6 +104,30 @@ TEST(Crc32, MatchesTheStandardCheckValue) {
   EXPECT_EQ(Crc32(reinterpret_cast<const uint8_t*>(s), 9), 0xCBF43926u);
 }
 
+// Crc32 folds eight bytes at a time; the bitwise definition of spec A.2.2, one bit at a
+// time, must agree on every length and alignment (the tail loop, the 8-byte blocks, both).
+TEST(Crc32, AgreesWithTheBitwiseDefinitionOnEveryLengthAndOffset) {
+  std::vector<uint8_t> bytes(300);
+  uint32_t x = 1;
+  for (uint8_t& b : bytes) {
+    x = x * 1103515245u + 12345u;
+    b = uint8_t(x >> 16);
+  }
+  auto bitwise = [](const uint8_t* p, size_t n) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (size_t i = 0; i < n; ++i) {
+      c ^= p[i];
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    }
+    return c ^ 0xFFFFFFFFu;
+  };
+  for (size_t offset = 0; offset < 8; ++offset) {
+    for (size_t n = 0; offset + n <= bytes.size(); n += (n < 40 ? 1 : 37)) {
+      ASSERT_EQ(Crc32(bytes.data() + offset, n), bitwise(bytes.data() + offset, n)) << "offset " << offset << ", length " << n;
+    }
+  }
+}
+
 TEST(Sections, FramingDetectsAnyAlteredByte) {
   std::vector<uint8_t> payload = {1, 2, 3, 4, 5, 6, 7, 8};
   auto framed = FrameSection(kSectionCoarse, 0, payload);

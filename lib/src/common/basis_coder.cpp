@@ -32,8 +32,9 @@ int VectorClass(size_t i) {
 constexpr int kClasses = 7;
 
 int PreviousClass(int32_t r) {
-  uint32_t a = uint32_t(std::abs(int64_t(r)));
-  return a == 0 ? 0 : (a == 1 ? 1 : (a <= 4 ? 2 : 3));
+  // 0, 1, 2 for 2..4, 3 beyond (A.5.2), branch-free: it runs once per value.
+  const uint32_t a = uint32_t(std::abs(int64_t(r)));
+  return int(a > 0) + int(a > 1) + int(a > 4);
 }
 
 }  // namespace
@@ -109,23 +110,38 @@ int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, 
   RangeDecoder dec(in.Current(), in.Remaining());
   std::vector<IntegerContext> ctx(size_t(kClasses) * 4);
   for (size_t i = 0; i < vectors; ++i) {
+    IntegerContext* const vctx = &ctx[size_t(VectorClass(i)) * 4];
+    const uint8_t order = basis->orders[i];
     for (int a = 0; a < 3; ++a) {
       int32_t* axis = basis->values.data() + (i * 3 + size_t(a)) * F;
+      // A local copy of the decoder for the axis, as in CoefficientModel::Decode: its state
+      // stays in registers across the F values.
+      RangeDecoder local = dec;
       int32_t previous = 0;
+      int64_t p1 = 0, p2 = 0;  // axis[f-1], axis[f-2]
+      int result = MPK_OK;
       for (uint32_t f = 0; f < F; ++f) {
         int32_t r;
-        if (!DecodeInteger(&dec, &ctx[size_t(VectorClass(i)) * 4 + size_t(PreviousClass(previous))], &r)) {
+        if (!DecodeInteger(&local, &vctx[PreviousClass(previous)], &r)) {
           *message = "BASIS: range-coded data ends early or is corrupt (vector " + std::to_string(i) + ")";
-          return dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT;
+          result = local.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT;
+          break;
         }
-        int64_t q = Predict(axis, f, basis->orders[i]) + r;
+        // The predictor of A.5.2: order 2 from f = 2 on, order 1 (or 2 at f = 1) from f = 1.
+        const int64_t pred = order == 0 || f == 0 ? 0 : (order == 1 || f == 1 ? p1 : 2 * p1 - p2);
+        const int64_t q = pred + r;
         if (q > kMaxBasisQuantized || q < -kMaxBasisQuantized) {
           *message = "BASIS: quantized value out of range in vector " + std::to_string(i);
-          return MPK_ERROR_CORRUPT;
+          result = MPK_ERROR_CORRUPT;
+          break;
         }
         axis[f] = int32_t(q);
+        p2 = p1;
+        p1 = q;
         previous = r;
       }
+      dec = local;
+      if (result != MPK_OK) return result;
     }
   }
   if (!dec.AtExactEnd()) {

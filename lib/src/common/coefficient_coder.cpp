@@ -47,10 +47,18 @@ void CoefficientModel::NeighbourClasses(const int32_t* const* refs, int ref_coun
     for (uint32_t i = 0; i < n; ++i) {
       const int32_t* row = refs[i];
       for (uint32_t k = 0; k < K; ++k) {
-        const uint32_t m = uint32_t(row[k] < 0 ? -int64_t(row[k]) : int64_t(row[k]));
+        // |r| in 32-bit unsigned arithmetic, exact for every i32 (-2^31 included).
+        const uint32_t m = row[k] < 0 ? 0u - uint32_t(row[k]) : uint32_t(row[k]);
         sum[k] += m < kClamp ? m : kClamp;
       }
     }
+    // Here sum < 2^31 and n < 2^15, so 2 * sum and 3 * n are exact in 32 bits too.
+    nb_class_.resize(K);
+    for (uint32_t k = 0; k < K; ++k) {
+      const uint32_t sk = sum[k];
+      nb_class_[k] = uint16_t(class_offset_[k] + unsigned(sk > 0) + unsigned(2 * sk > n) + unsigned(2 * sk > 3 * n));
+    }
+    return;
   } else {
     // Never reached by streams within the A.9 limits (a gate or link this large); kept
     // exact anyway: saturating sums give the same classes.
@@ -111,9 +119,18 @@ bool CoefficientModel::Decode(RangeDecoder* dec, int kind, int32_t* residual,
   // A local copy of the decoder: its range and code stay in registers across the K
   // integers instead of being stored after every bit (the context stores could alias them).
   RangeDecoder local = *dec;
+  // Context(kind, k, residual[k - 1]) with the previous class kept in a register rather
+  // than read back from the residual just stored: the same index, spec A.8.4.
+  IntegerContext* const base = &contexts_[size_t(kind) * kBuckets * 16];
+  const uint16_t* nb = nb_class_.data();
+  size_t prev = 3;
   bool ok = true;
   for (uint32_t k = 0; k < basis_count_ && ok; ++k) {
-    ok = DecodeInteger(&local, Context(kind, k, k ? residual[k - 1] : 0), &residual[k]);
+    int32_t v = 0;
+    ok = DecodeInteger(&local, base + prev * 4 + nb[k], &v);
+    residual[k] = v;
+    const uint32_t mag = uint32_t(v < 0 ? -int64_t(v) : int64_t(v));
+    prev = size_t(mag > 0) + size_t(mag > 1);
   }
   *dec = local;
   return ok;
@@ -122,6 +139,16 @@ bool CoefficientModel::Decode(RangeDecoder* dec, int kind, int32_t* residual,
 }  // namespace morphpack
 
 namespace morphpack {
+
+namespace {
+// Per-thread scratch of PredictCoarse's 32-bit sums (no allocation per vertex; the decoder
+// may run on several threads, one stream each).
+int32_t* Scratch32(uint32_t K) {
+  thread_local std::vector<int32_t> scratch;
+  if (scratch.size() < K) scratch.resize(K);
+  return scratch.data();
+}
+}  // namespace
 
 void PredictCoarse(const CoarseStep& step, const uint32_t* refs, const int32_t* q, uint32_t K, int64_t* out) {
   auto row = [&](uint32_t i) { return q + size_t(refs[i]) * K; };
@@ -139,6 +166,25 @@ void PredictCoarse(const CoarseStep& step, const uint32_t* refs, const int32_t* 
       // m parallelograms a + b - c, averaged with the rounding of spec A.8.3. Sums over
       // contiguous rows first (the decoder's hot loop), then the rounding.
       const uint32_t m = step.ref_count / 3;
+      if (m <= 16) {
+        // |q| <= 2^24 (A.8.2), so each a + b - c is below 3 * 2^24 in magnitude and 16 of
+        // them below 2^30: the sums are exact in 32 bits, which vectorise without the
+        // 64-bit sign extensions (the usual case: a vertex has a handful of gates).
+        int32_t* acc = Scratch32(K);
+        for (uint32_t k = 0; k < K; ++k) acc[k] = 0;
+        for (uint32_t i = 0; i < m; ++i) {
+          const int32_t* a = row(3 * i);
+          const int32_t* b = row(3 * i + 1);
+          const int32_t* c = row(3 * i + 2);
+          for (uint32_t k = 0; k < K; ++k) acc[k] += a[k] + b[k] - c[k];
+        }
+        if (m > 1) {
+          for (uint32_t k = 0; k < K; ++k) out[k] = NeighbourhoodAverage(acc[k], m);
+        } else {
+          for (uint32_t k = 0; k < K; ++k) out[k] = acc[k];
+        }
+        break;
+      }
       for (uint32_t k = 0; k < K; ++k) out[k] = 0;
       for (uint32_t i = 0; i < m; ++i) {
         const int32_t* a = row(3 * i);

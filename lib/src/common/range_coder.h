@@ -23,6 +23,11 @@ struct BitModel {
     uint32_t p = (uint32_t(fast) + uint32_t(slow)) >> 5;
     return p < 1 ? 1 : (p > 4095 ? 4095 : p);
   }
+  // P12 without its clamp, for the decoder's hot loop: the updates keep fast in 15..65521
+  // and slow in 127..65409 from their initial 0x8000 (spec A.4.2), so the sum >> 5 is
+  // always in 4..4091 and the clamp never acts; the two give the same value for every
+  // state a BitModel can reach.
+  uint32_t P12Unclamped() const { return (uint32_t(fast) + uint32_t(slow)) >> 5; }
   void Update(int bit) {
     if (bit) {
       fast = uint16_t(fast - (fast >> 4));
@@ -60,7 +65,7 @@ class RangeDecoder {
   RangeDecoder(const uint8_t* data, size_t size);
   // Inline: the residual decoder spends most of its time here (docs/benchmark.md).
   int Decode(BitModel* model) {
-    const uint32_t bound = (range_ >> 12) * model->P12();
+    const uint32_t bound = (range_ >> 12) * model->P12Unclamped();
     int bit;
     if (code_ < bound) {
       range_ = bound;
