@@ -1,7 +1,7 @@
 // decode_sections: how long the decoder spends on each section of a stream (the figures of
 // docs/codec-results.md, "Decoder speed"). Not a test: it prints figures.
 //
-//   decode_sections [--kg E] [--frames A:B] [--levels N] [--reps R] [--write-mpk FILE] SEQUENCE_DIR...
+//   decode_sections [--kg E] [--frames A:B] [--levels N] [--reps R] [--static] [--write-mpk FILE] SEQUENCE_DIR...
 //
 // Each sequence is encoded as `morphpack pack --required` encodes it (target KG E, default
 // 0.1428; CONNECTIVITY section in the stream), then decoded R times (default 15) through the
@@ -26,7 +26,7 @@ namespace {
 
 int Usage() {
   std::fprintf(stderr,
-               "usage: decode_sections [--kg E] [--frames A:B] [--levels N] [--reps R] [--write-mpk FILE] "
+               "usage: decode_sections [--kg E] [--frames A:B] [--levels N] [--reps R] [--static] [--write-mpk FILE] "
                "SEQUENCE_DIR...\n");
   return 2;
 }
@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   int levels = -1;
   std::vector<std::string> dirs;
   std::string mpk_path;
+  bool static_tables = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--kg" && i + 1 < argc) {
@@ -66,6 +67,8 @@ int main(int argc, char** argv) {
       levels = std::atoi(argv[++i]);
     } else if (a == "--reps" && i + 1 < argc) {
       reps = uint32_t(std::max(1, std::atoi(argv[++i])));
+    } else if (a == "--static") {
+      static_tables = true;
     } else if (a == "--write-mpk" && i + 1 < argc) {
       mpk_path = argv[++i];
     } else if (!a.empty() && a[0] == '-') {
@@ -86,6 +89,7 @@ int main(int argc, char** argv) {
     o.target_kg = kg;
     o.max_levels = levels;
     o.connectivity_in_stream = true;
+    o.static_tables = static_tables;
     EncodeResult enc;
     st = Encode(mesh, o, &enc);
     if (!st.ok()) {

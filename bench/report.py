@@ -23,6 +23,7 @@ PEERS = ["gltfpack", "draco"]
 STYLE = {
     "morphpack-glb": dict(color="#d62728", marker="o", ls="-", label="morphpack pack (whole .glb, --required)"),
     "morphpack-glb-levels0": dict(color="#d62728", marker="s", ls="none", mfc="none", label="morphpack pack --levels 0"),
+    "morphpack-glb-fast": dict(color="#8c564b", marker="D", ls="--", ms=4, label="morphpack pack --fast-decode (whole .glb, bitstream 1.2)"),
     "morphpack-conn": dict(color="#ff7f0e", marker="o", ls="-", label="morphpack stream + CONNECTIVITY section"),
     "morphpack-stream": dict(color="#ff7f0e", marker=".", ls=":", label="morphpack stream only"),
     "morphpack-stream-levels0": dict(color="#ff7f0e", marker="s", ls="none", mfc="none", label="morphpack stream, --levels 0 (library)"),
@@ -179,6 +180,7 @@ def main():
             row[kg] = {"mp": mp, "mp_stream": interp(stream, kg), "peers": peers, "best": best[0], "best_name": best[1],
                        "ratio": best[0] / mp if (best[0] and mp) else None,
                        "ratio_stream": best[0] / interp(stream, kg) if (best[0] and interp(stream, kg)) else None,
+                       "mp_fast": interp(curve(rs, "morphpack-glb-fast"), kg),
                        "mp_conn": interp(sconn, kg),
                        "ratio_conn": best[0] / interp(sconn, kg) if (best[0] and interp(sconn, kg)) else None}
         ratio_rows.append(row)
@@ -277,8 +279,8 @@ def main():
     if os.path.exists(os.path.join(figdir, "ratios.png")):
         L.append("![ratios](bench/ratios.png)")
         L.append("")
-    L.append("| sequence | KG | morphpack bpfv (%s) | morphpack stream + conn. | morphpack stream only | gltfpack -cc | Draco per frame | best peer | ratio | ratio (stream + conn.) | ratio (stream only) | goal (on the first ratio) |" % (ratio_rows[0]["kind"] if ratio_rows else ""))
-    L.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    L.append("| sequence | KG | morphpack bpfv (%s) | morphpack stream + conn. | morphpack stream only | gltfpack -cc | Draco per frame | best peer | ratio | ratio (stream + conn.) | ratio (stream only) | goal (on the first ratio) | --fast-decode bpfv (whole .glb) | ratio (--fast-decode) |" % (ratio_rows[0]["kind"] if ratio_rows else ""))
+    L.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     short = []
     for r in ratio_rows:
         for kg in KG_POINTS:
@@ -289,10 +291,11 @@ def main():
             ok = "" if goal is None or x["ratio"] is None else ("met" if x["ratio"] >= goal else "**short of %dx**" % goal)
             if goal and x["ratio"] is not None and x["ratio"] < goal:
                 short.append((r["sequence"], x["ratio"], goal))
-            L.append("| %s | %g | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            rf = x["best"] / x["mp_fast"] if (x["best"] and x["mp_fast"]) else None
+            L.append("| %s | %g | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 r["sequence"], kg, fmt(x["mp"]), fmt(x["mp_conn"]), fmt(x["mp_stream"]), fmt(x["peers"]["gltfpack"], 2),
                 fmt(x["peers"]["draco"], 2), x["best_name"] or "n/a", fmt(x["ratio"], 1), fmt(x["ratio_conn"], 1),
-                fmt(x["ratio_stream"], 1), ok))
+                fmt(x["ratio_stream"], 1), ok, fmt(x["mp_fast"]), fmt(rf, 1)))
     L.append("")
     if short:
         L.append("Short of the issue's goals: " + "; ".join("%s %.1fx (goal %dx)" % s for s in short) + ".")
@@ -305,18 +308,19 @@ def main():
              "library row's stream (chosen without the JSON cost per basis vector, so K and levels can differ). "
              "n/a for the glTF samples: their welded meshes carry the triangles outside the stream.")
     L.append("")
-    L.append("| sequence | KG | morphpack .glb (shipped) to basis + coefficients (ms) | morphpack library row to basis + coefficients (ms) | morphpack to all positions (ms) | gltfpack: meshopt decode (ms), interpolated | Draco, all frames (ms), interpolated |")
-    L.append("| --- | --- | --- | --- | --- | --- | --- |")
+    L.append("| sequence | KG | morphpack .glb (shipped) to basis + coefficients (ms) | morphpack .glb --fast-decode (ms) | morphpack library row to basis + coefficients (ms) | morphpack to all positions (ms) | gltfpack: meshopt decode (ms), interpolated | Draco, all frames (ms), interpolated |")
+    L.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for s in plotted:
         rs = by[s]
         for kg in KG_POINTS:
             glb = interp(curve(rs, "morphpack-glb", "decode_s"), kg)
+            fast = interp(curve(rs, "morphpack-glb-fast", "decode_s"), kg)
             mpd = interp(curve(rs, "morphpack-stream", "decode_s"), kg)
             mpp = interp(curve(rs, "morphpack-stream", "decode_positions_s"), kg)
             gpd = interp(curve(rs, "gltfpack", "decode_s"), kg)
             drd = interp(curve(rs, "draco", "decode_s"), kg)
             ms = lambda x: fmt(x * 1000 if x is not None else None, 2)
-            L.append("| %s | %g | %s | %s | %s | %s | %s |" % (s, kg, ms(glb), ms(mpd), ms(mpp), ms(gpd), ms(drd)))
+            L.append("| %s | %g | %s | %s | %s | %s | %s | %s |" % (s, kg, ms(glb), ms(fast), ms(mpd), ms(mpp), ms(gpd), ms(drd)))
     L.append("")
     # encode (pack) times near KG 0.1428
     L.append("## Pack time and peak memory near KG 0.1428")

@@ -232,11 +232,17 @@ class Bench:
         src = src_gltf if src_gltf else prep
         out = os.path.join(work, "mp.glb")
         kgs, kgs0 = self.kgs(src_gltf)
-        runs = [(kg, None) for kg in kgs]  # (--levels 0: the library rows)
-        for kg, levels in runs:
+        # (kg, levels, fast): --levels 0 is the library rows' business; --fast-decode (static
+        # tables, bitstream 1.2) at the two KG the ratio and decode tables read, and 1.0 so
+        # that 0.5 is bracketed.
+        runs = [(kg, None, False) for kg in kgs] + [(kg, None, True) for kg in kgs if kg in (0.1428, 0.5, 1.0)]
+        for kg, levels, fast in runs:
             cmd = [self.morphpack, "pack", src, "-o", out, "--target-kg", str(kg), "--required", "--json", "--quiet"]
             if levels is not None:
                 cmd += ["--levels", str(levels)]
+            if fast:
+                cmd += ["--fast-decode"]
+            method = "morphpack-glb-fast" if fast else ("morphpack-glb" if levels is None else "morphpack-glb-levels0")
             try:
                 for attempt in range(12):
                     # The binary may be relinked by its owner during the run: wait for it.
@@ -252,7 +258,7 @@ class Bench:
                         time.sleep(10)
             except (RuntimeError, ValueError) as e:
                 log("  morphpack CLI failed: %s" % e)
-                self.add(seq, {"method": "morphpack-glb", "setting": "kg%g" % kg, "error": str(e)[:500]})
+                self.add(seq, {"method": method, "setting": "kg%g" % kg, "error": str(e)[:500]})
                 continue
             ms = ej["meshes"]
             # One animated mesh for every input here; with several, the errors are per mesh.
@@ -261,7 +267,7 @@ class Bench:
             frames = pj["meshes"][0]["frames"] if pj["meshes"] else 0
             gltf_v = sum(m["gltfVertices"] for m in pj["meshes"])
             size = os.path.getsize(out)
-            rec = {"method": "morphpack-glb" if levels is None else "morphpack-glb-levels0", "setting": "kg%g" % kg,
+            rec = {"method": method, "setting": "kg%g" % kg,
                    "target_kg": kg, "bytes": size,
                    # bpfv over the same V as the peers (glTF vertices = the prepared frames' vertices)
                    "bpfv": 8.0 * size / (frames * gltf_v) if frames and gltf_v else None,

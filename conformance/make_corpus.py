@@ -389,6 +389,11 @@ def build(c):
     j, b = c.base("blob-C2", None)
     c.add("valid", "blob-required-connectivity-text", gltf_bytes(j, b), "all", ext=".gltf",
           note="the same as .gltf with an embedded data URI buffer")
+    # Bitstream 1.2: static-table coding (pack --fast-decode, spec A.16), with and without levels.
+    for name, src, levels in (("blob", blob, 2), ("components", c.sample("components", 5, 4), 0)):
+        j, b = c.base("%s-S%d" % (name, levels), c.pack(src, "--required", "--fast-decode", "--levels", str(levels)))
+        c.add("valid", "%s-required-fast-decode-levels-%d" % (name, levels), glb_bytes(j, b), "all",
+              note="pack --required --fast-decode --levels %d: bitstream 1.2, static-table coding (A.16)" % levels)
 
     R = lambda: c.base("blob-L2", None)       # required, 2 levels
     F = lambda: c.base("fallback", None)      # fallback, 1 level

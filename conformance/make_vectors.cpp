@@ -8,7 +8,8 @@
 //
 //   make_vectors OUT_DIR
 //
-// The vectors pin bitstream version 1.0: regenerate them only with a version change.
+// The vectors pin bitstream versions 1.0, 1.1 and 1.2: regenerate them only with a version
+// change (an existing vector must come out byte for byte the same).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,7 @@ struct Case {
   int levels;
   const char* what;
   bool connectivity = false;  // bitstream 1.1: the triangles in a CONNECTIVITY section (A.15)
+  bool static_tables = false; // bitstream 1.2: static-table coding (A.16)
 };
 
 const Case kCases[] = {
@@ -46,6 +48,10 @@ const Case kCases[] = {
      "version 1.1: closed surface, three levels, triangles in the CONNECTIVITY section", true},
     {"nonmanifold-4-levels-connectivity", SampleShape::kNonManifold, 10, 12, 4, 0.004, 4,
      "version 1.1: shared vertex and a three-triangle edge, four levels, CONNECTIVITY section", true},
+    {"blob-3-levels-static", SampleShape::kBlob, 12, 16, 6, 0.002, 3,
+     "version 1.2: closed surface, three levels, CONNECTIVITY section, static-table coding", true, true},
+    {"components-0-levels-static", SampleShape::kComponents, 10, 10, 6, 0.002, 0,
+     "version 1.2: three components, no levels, static-table coding, triangles in the container", false, true},
 };
 
 bool WriteFile(const std::string& path, const void* data, size_t size) {
@@ -71,6 +77,7 @@ int main(int argc, char** argv) {
     o.step = c.step;
     o.max_levels = c.levels;
     o.connectivity_in_stream = c.connectivity;
+    o.static_tables = c.static_tables;
     // The committed vectors were made with the dead-zone quantizer; keep them reproducible.
     o.rdo_lambda = 0.0;
     EncodeResult r;

@@ -238,6 +238,10 @@ const char* kPackHelp =
     "  --required         write extensionsRequired and no fallback data (smallest file); the\n"
     "                     triangles then go into the stream and the vertices are reordered\n"
     "  --keep-vertex-order  with --required: keep the input's vertex order and plain indices\n"
+    "  --fast-decode      static-table coding of the basis and coefficients (bitstream 1.2,\n"
+    "                     spec A.16) and no decimation levels unless --levels is given: the\n"
+    "                     same error, a stream a few percent larger that decodes about twice\n"
+    "                     as fast; 1.0/1.1 decoders refuse it\n"
     "  --json             print the result as JSON on stdout\n"
     "  --quiet            no progress on stderr\n";
 
@@ -247,7 +251,8 @@ int CmdPack(int argc, char** argv) {
   if (!ParseArgs(argc, argv, 2,
                  {{"--out", true}, {"--frames", true}, {"--fps", true}, {"--target-kg", true},
                   {"--max-error", true}, {"--basis", true}, {"--step", true}, {"--levels", true},
-                  {"--required", false}, {"--keep-vertex-order", false}, {"--json", false}, {"--quiet", false}, {"--help", false}},
+                  {"--required", false}, {"--keep-vertex-order", false}, {"--fast-decode", false}, {"--json", false},
+                  {"--quiet", false}, {"--help", false}},
                  &a, &err))
     return Usage("pack", err);
   if (a.has("--help")) {
@@ -261,6 +266,7 @@ int CmdPack(int argc, char** argv) {
   PackOptions po;
   po.required = a.has("--required");
   po.keep_vertex_order = a.has("--keep-vertex-order");
+  po.encoder.static_tables = a.has("--fast-decode");
   po.progress = !a.has("--quiet");
   int modes = a.has("--target-kg") + a.has("--max-error") + (a.has("--basis") || a.has("--step"));
   if (modes > 1) return Usage("pack", "--target-kg, --max-error and --basis/--step exclude each other");
@@ -285,6 +291,11 @@ int CmdPack(int argc, char** argv) {
     uint32_t n = 0;
     if (!ParseUint(a.get("--levels"), &n) || n > 1000) return Usage("pack", "--levels needs a count");
     po.encoder.max_levels = int(n);
+  } else if (po.encoder.static_tables) {
+    // Decimation levels cost the decoder a replay of the decimation and a neighbourhood pass
+    // per level (docs/codec-results.md, "Static tables"): --fast-decode leaves them out
+    // unless asked for.
+    po.encoder.max_levels = 0;
   }
   double fps = 0;
   if (a.has("--fps") && (!ParseDouble(a.get("--fps"), &fps) || fps <= 0 || fps > 10000))
@@ -538,6 +549,8 @@ int CmdInfo(int argc, char** argv) {
     mj["frames"] = e.frame_count;
     mj["basisCount"] = e.basis_count;
     mj["levelCount"] = e.level_count;
+    mj["bitstreamVersion"] = std::to_string(d.info.version_major) + "." + std::to_string(d.info.version_minor);
+    mj["staticTables"] = d.info.has_static_tables != 0;
     mj["quantizationStep"] = e.step;
     if (e.kg_error >= 0) mj["kgError"] = e.kg_error;
     if (e.max_error >= 0) mj["maxError"] = e.max_error;
@@ -609,7 +622,8 @@ int CmdInfo(int argc, char** argv) {
                 mj["levelCount"].get<uint32_t>(), mj["quantizationStep"].get<double>());
     if (mj.contains("kgError")) std::printf(", KG %.4f", mj["kgError"].get<double>());
     if (mj.contains("maxError")) std::printf(", max error %.3g of the diagonal", mj["maxError"].get<double>());
-    std::printf("\n");
+    std::printf("\n  bitstream %s%s\n", mj["bitstreamVersion"].get<std::string>().c_str(),
+                mj["staticTables"].get<bool>() ? ", static-table coding (--fast-decode)" : "");
     for (const json& c : mj["clips"])
       std::printf("  clip: animation %d '%s' sampler %d, frames %u..%u\n", c["animation"].get<int>(),
                   c["name"].get<std::string>().c_str(), c["sampler"].get<int>(), c["firstFrame"].get<uint32_t>(),

@@ -16,6 +16,7 @@ add_library(morphpack_decoder STATIC
   src/common/basis_coder.cpp
   src/common/connectivity_coder.cpp
   src/common/evaluate.cpp
+  src/common/static_coder.cpp
   src/decoder/decoder.cpp
 )
 target_include_directories(morphpack_decoder PUBLIC include PRIVATE src)

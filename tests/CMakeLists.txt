@@ -17,7 +17,7 @@ endfunction()
 
 # Codec (lib/src/common, lib/src/decoder, lib/src/encoder)
 morphpack_test(test_codec test_range_coder.cpp test_topology.cpp test_codec_roundtrip.cpp
-               test_decoder_robustness.cpp test_connectivity.cpp)
+               test_decoder_robustness.cpp test_connectivity.cpp test_static_coder.cpp)
 target_link_libraries(test_codec PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
 target_include_directories(test_codec PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 

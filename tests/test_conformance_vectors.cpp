@@ -35,7 +35,7 @@ std::vector<std::string> VectorNames() {
 TEST(ConformanceVectors, EveryVectorDecodesBitExactAtEveryLevelPrefix) {
   const std::string dir = std::string(MORPHPACK_SOURCE_DIR) + "/conformance/vectors/";
   auto names = VectorNames();
-  ASSERT_GE(names.size(), 4u) << "vectors missing from " << dir;
+  ASSERT_GE(names.size(), 8u) << "vectors missing from " << dir;
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
     std::ifstream jf(dir + name + ".json");

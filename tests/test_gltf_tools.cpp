@@ -249,6 +249,33 @@ TEST_F(GltfTools, RequiredCarriesTheTrianglesInTheStream) {
   EXPECT_NEAR(ed["meshes"][0]["kgError"].get<double>(), dq["meshes"][0]["kgError"].get<double>(), 1e-3);
 }
 
+// --fast-decode (spec A.16): a valid bitstream 1.2 file with no levels unless asked for,
+// within its target, a few percent larger than the default, unpacking to standard glTF.
+TEST_F(GltfTools, FastDecodeWritesAStaticTableStreamWithinTheTarget) {
+  ASSERT_EQ(Tool("sample --frames 30 --resolution 12 -o " + Quote(P("s.glb"))).exit_code, 0);
+  json d = ToolJson("pack --quiet --required " + Quote(P("s.glb")) + " -o " + Quote(P("d.glb")));
+  json f = ToolJson("pack --quiet --required --fast-decode " + Quote(P("s.glb")) + " -o " + Quote(P("f.glb")));
+  json l = ToolJson("pack --quiet --required --fast-decode --levels 2 " + Quote(P("s.glb")) + " -o " + Quote(P("l.glb")));
+  ExpectValid(P("f.glb"));
+  ExpectValid(P("l.glb"));
+  EXPECT_EQ(f["meshes"][0]["levelCount"], 0);
+  EXPECT_GT(l["meshes"][0]["levelCount"].get<int>(), 0);
+  json info = ToolJson("info " + Quote(P("f.glb")));
+  EXPECT_EQ(info["meshes"][0]["bitstreamVersion"], "1.2");
+  EXPECT_EQ(info["meshes"][0]["staticTables"], true);
+  EXPECT_EQ(ToolJson("info " + Quote(P("d.glb")))["meshes"][0]["staticTables"], false);
+  EXPECT_LT(f["bytes"].get<double>(), 1.15 * d["bytes"].get<double>());
+  for (const char* name : {"f.glb", "l.glb"}) {
+    json e = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P(name)));
+    EXPECT_LE(e["meshes"][0]["kgError"].get<double>(), 0.1428 + 1e-6) << name;
+  }
+  ASSERT_EQ(Tool("unpack " + Quote(P("f.glb")) + " -o " + Quote(P("u.glb"))).exit_code, 0);
+  ExpectValid(P("u.glb"));
+  json eu = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("u.glb")));
+  json ef = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P("f.glb")));
+  EXPECT_NEAR(eu["meshes"][0]["kgError"].get<double>(), ef["meshes"][0]["kgError"].get<double>(), 1e-6);
+}
+
 TEST_F(GltfTools, UnpackToObjFramesKeepsVertexOrder) {
   ASSERT_EQ(Tool("sample --frames 12 --resolution 10 -o " + Quote(P("s.glb"))).exit_code, 0);
   ASSERT_EQ(Tool("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.glb"))).exit_code, 0);

@@ -53,6 +53,12 @@ struct EncoderOptions {
   // per vertex.
   bool connectivity_in_stream = false;
 
+  // Code the BASIS values and the COARSE/LEVEL residuals with static tables and rANS (spec
+  // A.16, bitstream 1.2) instead of the adaptive range coder: the same values, so the same
+  // error; a larger stream that decodes faster (docs/codec-results.md, "Static tables").
+  // A 1.0/1.1 decoder refuses such a stream at its HEADER (A.3-5).
+  bool static_tables = false;
+
   // Progress callback, called with a fraction in [0, 1] and a phase name; may be empty.
   void (*progress)(double fraction, const char* phase, void* user) = nullptr;
   void* progress_user = nullptr;

@@ -55,6 +55,7 @@ typedef struct mpk_info {
   uint32_t level_count;    /* n: decimation levels (0 = parallelogram prediction only) */
   float coefficient_step;  /* quantization step of the PCA coefficients, in position units */
   uint32_t has_connectivity; /* 1: a CONNECTIVITY section carries the triangles (A.15) */
+  uint32_t has_static_tables; /* 1: BASIS, COARSE and LEVEL use static-table coding (A.16) */
 } mpk_info;
 
 /* Reads the HEADER section (spec A.3). Cheap: touches only its bytes. */

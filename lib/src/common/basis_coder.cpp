@@ -6,6 +6,7 @@
 
 #include "common/bitstream.h"
 #include "common/range_coder.h"
+#include "common/static_coder.h"
 #include "morphpack/morphpack.h"
 
 namespace morphpack {
@@ -58,7 +59,7 @@ uint8_t ChooseBasisOrder(const int32_t* values, uint32_t frame_count) {
   return best;
 }
 
-std::vector<uint8_t> EncodeBasisPayload(const QuantizedBasis& basis) {
+std::vector<uint8_t> EncodeBasisPayload(const QuantizedBasis& basis, bool static_tables) {
   ByteWriter w;
   const size_t vectors = size_t(basis.basis_count) + 1;
   for (size_t i = 0; i < vectors; ++i) {
@@ -68,6 +69,7 @@ std::vector<uint8_t> EncodeBasisPayload(const QuantizedBasis& basis) {
   std::vector<uint8_t> coded;
   RangeEncoder enc(&coded);
   std::vector<IntegerContext> ctx(size_t(kClasses) * 4);
+  std::vector<StaticSymbol> symbols;
   const uint32_t F = basis.frame_count;
   for (size_t i = 0; i < vectors; ++i) {
     for (int a = 0; a < 3; ++a) {
@@ -75,17 +77,78 @@ std::vector<uint8_t> EncodeBasisPayload(const QuantizedBasis& basis) {
       int32_t previous = 0;
       for (uint32_t f = 0; f < F; ++f) {
         int32_t r = int32_t(axis[f] - Predict(axis, f, basis.orders[i]));
-        EncodeInteger(&enc, &ctx[size_t(VectorClass(i)) * 4 + size_t(PreviousClass(previous))], r);
+        const uint32_t c = uint32_t(VectorClass(i)) * 4 + uint32_t(PreviousClass(previous));
+        if (static_tables) {
+          symbols.push_back({uint32_t(VectorClass(i)), r});
+        } else {
+          EncodeInteger(&enc, &ctx[c], r);
+        }
         previous = r;
       }
     }
   }
-  enc.Finish();
-  w.Append(coded);
+  if (static_tables) {
+    w.Append(EncodeStatic(symbols, uint32_t(kClasses)));
+  } else {
+    enc.Finish();
+    w.Append(coded);
+  }
   return std::move(w.bytes);
 }
 
-int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, std::string* message) {
+namespace {
+
+// The values part in static-table form (spec A.16): the loop of A.5.2 with the integers
+// from a StaticDecoder over the same 28 contexts.
+int DecodeStaticValues(const uint8_t* data, size_t size, QuantizedBasis* basis, std::string* message) {
+  const size_t vectors = size_t(basis->basis_count) + 1;
+  const uint32_t F = basis->frame_count;
+  StaticDecoder dec;
+  std::string why;
+  int r0 = dec.Init(data, size, uint32_t(kClasses), &why);
+  if (r0 != MPK_OK) {
+    *message = "BASIS: " + why;
+    return r0;
+  }
+  for (size_t i = 0; i < vectors; ++i) {
+    const uint32_t vclass = uint32_t(VectorClass(i));
+    const uint8_t order = basis->orders[i];
+    for (int a = 0; a < 3; ++a) {
+      int32_t* axis = basis->values.data() + (i * 3 + size_t(a)) * F;
+      // The axis in two passes, as CoefficientModel::DecodeStatic: the F tokens (one context
+      // for the whole vector, A.16.5), then their values, then the predictor.
+      StaticDecoder::Cursor cur = dec.cursor();
+      for (uint32_t f = 0; f < F; ++f) axis[f] = int32_t(dec.Token(&cur, vclass));
+      for (uint32_t f = 0; f < F; ++f) axis[f] = StaticDecoder::Value(&cur, uint32_t(axis[f]));
+      dec.set_cursor(cur);
+      if (StaticDecoder::Failed(cur)) {
+        const int e = dec.Error(&why);
+        *message = "BASIS: " + why + " (vector " + std::to_string(i) + ")";
+        return e;
+      }
+      int64_t p1 = 0, p2 = 0;
+      for (uint32_t f = 0; f < F; ++f) {
+        const int64_t pred = order == 0 || f == 0 ? 0 : (order == 1 || f == 1 ? p1 : 2 * p1 - p2);
+        const int64_t q = pred + axis[f];
+        if (q > kMaxBasisQuantized || q < -kMaxBasisQuantized) {
+          *message = "BASIS: quantized value out of range in vector " + std::to_string(i);
+          return MPK_ERROR_CORRUPT;
+        }
+        axis[f] = int32_t(q);
+        p2 = p1;
+        p1 = q;
+      }
+    }
+  }
+  const int e = dec.Finish(&why);
+  if (e != MPK_OK) *message = "BASIS: " + why;
+  return e;
+}
+
+}  // namespace
+
+int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, std::string* message,
+                       bool static_tables) {
   const size_t vectors = size_t(basis->basis_count) + 1;
   const uint32_t F = basis->frame_count;
   ByteReader in(data, size);
@@ -107,6 +170,7 @@ int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, 
     }
   }
   basis->values.assign(vectors * 3 * F, 0);
+  if (static_tables) return DecodeStaticValues(in.Current(), in.Remaining(), basis, message);
   RangeDecoder dec(in.Current(), in.Remaining());
   std::vector<IntegerContext> ctx(size_t(kClasses) * 4);
   for (size_t i = 0; i < vectors; ++i) {

@@ -23,9 +23,12 @@ struct QuantizedBasis {
 
 constexpr int32_t kMaxBasisQuantized = 1 << 28;
 
-std::vector<uint8_t> EncodeBasisPayload(const QuantizedBasis& basis);
+// static_tables: the values part is coded as spec A.16 (bitstream 1.2, HEADER flag bit 1)
+// instead of with the range coder of A.4; the same contexts either way (A.5.2).
+std::vector<uint8_t> EncodeBasisPayload(const QuantizedBasis& basis, bool static_tables = false);
 // Returns 0 or a negative mpk_result; basis->frame_count and basis_count must be set.
-int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, std::string* message);
+int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, std::string* message,
+                       bool static_tables = false);
 
 // Dequantized value of vector i, element j: (float)((double)q * (double)step), spec A.5.3.
 void DequantizeBasis(const QuantizedBasis& basis, std::vector<float>* mean, std::vector<float>* vectors);

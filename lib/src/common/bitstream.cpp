@@ -132,7 +132,7 @@ int ReadHeaderSection(const uint8_t* data, size_t size, StreamHeader* h, std::st
   }
   h->basis_count = k;
   h->level_count = levels;
-  if ((flags & ~kFlagConnectivity) != 0 || reserved != 0) {
+  if ((flags & ~kKnownFlags) != 0 || reserved != 0) {
     *message = "HEADER: reserved flags are not zero";
     return MPK_ERROR_CORRUPT;
   }

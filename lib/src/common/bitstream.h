@@ -24,9 +24,15 @@ enum SectionType : uint8_t {
 // HEADER flags (spec A.3). Bit 0, version 1.1: a CONNECTIVITY section follows the HEADER and
 // carries the triangle list, so the carrier stores none.
 constexpr uint16_t kFlagConnectivity = 1;
-// versionMinor a writer puts in a HEADER with the given flags: 1 when a 1.1 feature is used,
-// so that 1.0 streams stay byte for byte what they were.
-inline uint8_t MinorVersionFor(uint16_t flags) { return flags ? 1 : 0; }
+// Bit 1, version 1.2: BASIS values and COARSE/LEVEL residuals are coded with static tables
+// and rANS (spec A.16) instead of the adaptive range coder.
+constexpr uint16_t kFlagStaticTables = 2;
+constexpr uint16_t kKnownFlags = kFlagConnectivity | kFlagStaticTables;
+// versionMinor a writer puts in a HEADER with the given flags: the lowest version that has
+// every feature used, so that 1.0 and 1.1 streams stay byte for byte what they were.
+inline uint8_t MinorVersionFor(uint16_t flags) {
+  return (flags & kFlagStaticTables) ? 2 : ((flags & kFlagConnectivity) ? 1 : 0);
+}
 
 // Decoder limits (spec A.9). A stream over any of them is rejected before allocation.
 constexpr uint32_t kMaxVertices = 1u << 24;
@@ -96,6 +102,7 @@ struct StreamHeader {
   float step = 0.0f;
   std::vector<uint32_t> level_vertex_counts;  // vertices removed at step 1..n
   bool has_connectivity() const { return (flags & kFlagConnectivity) != 0; }
+  bool has_static_tables() const { return (flags & kFlagStaticTables) != 0; }
   // Sections of a complete stream: HEADER, [CONNECTIVITY], BASIS, GROUPING, COARSE, n LEVEL.
   uint32_t section_count() const { return 4 + (has_connectivity() ? 1 : 0) + level_count; }
 };

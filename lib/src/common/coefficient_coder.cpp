@@ -85,7 +85,9 @@ void CoefficientModel::Encode(RangeEncoder* enc, int kind, const int32_t* residu
                               const int32_t* const* refs, int ref_count) {
   NeighbourClasses(refs, ref_count);
   for (uint32_t k = 0; k < basis_count_; ++k) {
-    EncodeInteger(enc, Context(kind, k, k ? residual[k - 1] : 0), residual[k]);
+    IntegerContext* ctx = Context(kind, k, k ? residual[k - 1] : 0);
+    EncodeInteger(enc, ctx, residual[k]);
+    if (record_) record_->push_back({StaticContext(nb_class_[k]), residual[k]});
   }
 }
 
@@ -110,6 +112,7 @@ void CoefficientModel::EncodeRdo(RangeEncoder* enc, int kind, const double* targ
     }
     residual[k] = int32_t(best);
     EncodeInteger(enc, ctx, residual[k]);
+    if (record_) record_->push_back({StaticContext(nb_class_[k]), residual[k]});
   }
 }
 
@@ -134,6 +137,21 @@ bool CoefficientModel::Decode(RangeDecoder* dec, int kind, int32_t* residual,
   }
   *dec = local;
   return ok;
+}
+
+bool CoefficientModel::DecodeStatic(StaticDecoder* dec, int32_t* residual, const int32_t* const* refs,
+                                    int ref_count) {
+  NeighbourClasses(refs, ref_count);
+  const uint16_t* nb = nb_class_.data();
+  const uint32_t K = basis_count_;
+  // The per-value state in a local for the K values (StaticDecoder::Cursor). Two passes:
+  // the tokens first (the contexts are all known from the neighbourhood, so the two rANS
+  // states run as two independent chains), then their escapes and signs from the raw bits.
+  StaticDecoder::Cursor cur = dec->cursor();
+  for (uint32_t k = 0; k < K; ++k) residual[k] = int32_t(dec->Token(&cur, StaticContext(nb[k])));
+  for (uint32_t k = 0; k < K; ++k) residual[k] = StaticDecoder::Value(&cur, uint32_t(residual[k]));
+  dec->set_cursor(cur);
+  return !StaticDecoder::Failed(cur);
 }
 
 }  // namespace morphpack

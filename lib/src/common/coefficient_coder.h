@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/range_coder.h"
+#include "common/static_coder.h"
 
 namespace morphpack {
 
@@ -44,6 +45,8 @@ enum ResidualKind : int { kResidualCoarse = 0, kResidualFinest = 1, kResidualLev
 std::vector<uint8_t> CoefficientClasses(const std::vector<float>& basis_steps);
 
 class CoefficientModel {
+  static constexpr int kBuckets_ = 16;
+
  public:
   // classes: one per coefficient index (CoefficientClasses), each < kBuckets.
   explicit CoefficientModel(const std::vector<uint8_t>& classes);
@@ -62,7 +65,19 @@ class CoefficientModel {
   void EncodeRdo(RangeEncoder* enc, int kind, const double* target, const int64_t* lo, const int64_t* hi,
                  double lambda, int32_t* residual, const int32_t* const* refs, int ref_count);
 
-  static constexpr int kBuckets = 16;
+  // Static-table coding (spec A.16.5): the context of coefficient k is class[k] * 4 + nb
+  // (0 .. 63; the previous coefficient's class of A.8.4 is not used, so that the contexts
+  // of a vertex are known before its first value), the integers coded by `dec`. The
+  // adaptive contexts are neither read nor changed.
+  bool DecodeStatic(StaticDecoder* dec, int32_t* residual, const int32_t* const* refs, int ref_count);
+  // Encoder: while set, Encode and EncodeRdo also append every (static context, residual)
+  // they code to *out, for EncodeStatic. nullptr stops.
+  void Record(std::vector<StaticSymbol>* out) { record_ = out; }
+  static constexpr uint32_t kStaticContexts = kBuckets_ * 4;
+  // nb_class_ entry (16 * class + nb) to its static context (4 * class + nb).
+  static uint32_t StaticContext(uint16_t nb_class) { return uint32_t(nb_class >> 4) * 4 + (nb_class & 15u); }
+
+  static constexpr int kBuckets = kBuckets_;
 
  private:
   // Fills nb_class_ for one vertex's references; Context then reads it.
@@ -74,6 +89,7 @@ class CoefficientModel {
   std::vector<uint16_t> class_offset_;    // 16 * classes_[k]
   std::vector<uint32_t> nb_sum_;          // scratch of NeighbourClasses
   std::vector<uint16_t> nb_class_;        // 16 * classes_[k] + neighbourhood class of k
+  std::vector<StaticSymbol>* record_ = nullptr;
 };
 
 

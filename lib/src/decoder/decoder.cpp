@@ -111,7 +111,7 @@ mpk_result AddBasis(mpk_decoder* d, const SectionView& s) {
   b.frame_count = d->header.frame_count;
   b.basis_count = d->K();
   std::string msg;
-  int r = DecodeBasisPayload(s.payload, s.payload_size, &b, &msg);
+  int r = DecodeBasisPayload(s.payload, s.payload_size, &b, &msg, d->header.has_static_tables());
   if (r != MPK_OK) return Fail(d, r, msg);
   std::vector<float> mean, basis;
   DequantizeBasis(b, &mean, &basis);
@@ -165,7 +165,14 @@ mpk_result AddGrouping(mpk_decoder* d, const SectionView& s) {
 mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
   const uint32_t K = d->K();
   std::vector<int32_t> q(size_t(d->V()) * K, 0), res(size_t(d->V()) * K, 0);
-  RangeDecoder dec(s.payload, s.payload_size);
+  const bool is_static = d->header.has_static_tables();
+  RangeDecoder dec(s.payload, is_static ? 0 : s.payload_size);
+  StaticDecoder sdec;
+  std::string why;
+  if (is_static) {
+    const int e = sdec.Init(s.payload, s.payload_size, CoefficientModel::kStaticContexts, &why);
+    if (e != MPK_OK) return Fail(d, e, "COARSE: " + why);
+  }
   auto model_ptr = std::make_unique<CoefficientModel>(CoefficientClasses(d->qbasis.steps));
   CoefficientModel& model = *model_ptr;
   std::vector<int64_t> pred(K);
@@ -175,7 +182,12 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
     PredictCoarse(step, ref_ids, q.data(), K, pred.data());
     CoarseRefs(step, ref_ids, res.data(), K, &refs);
     int32_t* r = res.data() + size_t(step.vertex) * K;
-    if (!model.Decode(&dec, kResidualCoarse, r, refs.data(), int(refs.size()))) {
+    if (is_static) {
+      if (!model.DecodeStatic(&sdec, r, refs.data(), int(refs.size()))) {
+        const int e = sdec.Error(&why);
+        return Fail(d, e, "COARSE: " + why + " at vertex " + std::to_string(step.vertex));
+      }
+    } else if (!model.Decode(&dec, kResidualCoarse, r, refs.data(), int(refs.size()))) {
       return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
                   "COARSE: residuals end early or are corrupt at vertex " + std::to_string(step.vertex));
     }
@@ -188,7 +200,10 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
       out[k] = int32_t(v);
     }
   }
-  if (!dec.AtExactEnd()) {
+  if (is_static) {
+    const int e = sdec.Finish(&why);
+    if (e != MPK_OK) return Fail(d, e, "COARSE: " + why);
+  } else if (!dec.AtExactEnd()) {
     return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
                 dec.Failed() ? "COARSE: range-coded data ends early or is corrupt" : "COARSE: bytes left after the last vertex");
   }
@@ -246,7 +261,14 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     }
   } guard{rec.vertices, saved_q, saved_res, q, res, K};
   LevelLaplacians laplacians(coarser, q.data(), K, d->V(), rec.links.size());
-  RangeDecoder dec(s.payload + 1, s.payload_size - 1);
+  const bool is_static = d->header.has_static_tables();
+  RangeDecoder dec(s.payload + 1, is_static ? 0 : s.payload_size - 1);
+  StaticDecoder sdec;
+  std::string why;
+  if (is_static) {
+    const int e = sdec.Init(s.payload + 1, s.payload_size - 1, CoefficientModel::kStaticContexts, &why);
+    if (e != MPK_OK) return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why);
+  }
   auto model_ptr = std::make_unique<CoefficientModel>(*d->model);
   CoefficientModel& model = *model_ptr;
   std::vector<int64_t> pred(K);
@@ -260,7 +282,12 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     refs.resize(n);
     for (uint32_t j = 0; j < n; ++j) refs[j] = res.data() + size_t(link[j]) * K;
     int32_t* r = res.data() + size_t(v) * K;
-    if (!model.Decode(&dec, kind, r, refs.data(), int(n))) {
+    if (is_static) {
+      if (!model.DecodeStatic(&sdec, r, refs.data(), int(n))) {
+        const int e = sdec.Error(&why);
+        return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why + " at vertex " + std::to_string(v));
+      }
+    } else if (!model.Decode(&dec, kind, r, refs.data(), int(n))) {
       return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
                   "LEVEL " + std::to_string(step) + ": residuals end early or are corrupt at vertex " + std::to_string(v));
     }
@@ -274,7 +301,10 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
       out[k] = int32_t(value);
     }
   }
-  if (!dec.AtExactEnd()) {
+  if (is_static) {
+    const int e = sdec.Finish(&why);
+    if (e != MPK_OK) return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why);
+  } else if (!dec.AtExactEnd()) {
     return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
                 "LEVEL " + std::to_string(step) + (dec.Failed() ? ": range-coded data ends early or is corrupt" : ": bytes left after the last vertex"));
   }
@@ -322,6 +352,7 @@ mpk_result mpk_read_header(const void* header, size_t size, mpk_info* info) {
   info->level_count = h.level_count;
   info->coefficient_step = h.step;
   info->has_connectivity = h.has_connectivity() ? 1u : 0u;
+  info->has_static_tables = h.has_static_tables() ? 1u : 0u;
   return MPK_OK;
 }
 
@@ -398,7 +429,8 @@ mpk_result mpk_decoder_get_info(const mpk_decoder* d, mpk_info* info) {
   if (d == nullptr || info == nullptr) return MPK_ERROR_ARGUMENT;
   const StreamHeader& h = d->header;
   *info = mpk_info{h.version_major, h.version_minor, h.vertex_count, h.triangle_count,
-                   h.frame_count,   h.basis_count,   h.level_count,  h.step, h.has_connectivity() ? 1u : 0u};
+                   h.frame_count,   h.basis_count,   h.level_count,  h.step, h.has_connectivity() ? 1u : 0u,
+                   h.has_static_tables() ? 1u : 0u};
   return MPK_OK;
 }
 

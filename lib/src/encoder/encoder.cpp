@@ -64,6 +64,7 @@ struct Analysis {
   }
   std::vector<std::vector<uint8_t>> grouping_sections;  // per n, framed
   double container_bytes_per_basis = 0;
+  bool static_tables = false;  // EncoderOptions::static_tables (spec A.16)
 };
 
 // One point of the search: a basis size and step with its quantized data and error.
@@ -341,9 +342,17 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
   // One context model runs through COARSE and every LEVEL section in stream order (spec
   // A.8.4): small levels do not pay to learn their statistics again.
   CoefficientModel model(CoefficientClasses(t.basis.steps));
+  // Static tables (spec A.16): the adaptive model still codes (its costs steer the
+  // rate-distortion choices, and the search measures nothing else differently); what it
+  // codes is recorded and coded again as the section.
+  std::vector<StaticSymbol> recorded;
   {
     std::vector<uint8_t> payload;
     RangeEncoder enc(&payload);
+    if (an.static_tables) {
+      recorded.clear();
+      model.Record(&recorded);
+    }
     std::vector<const int32_t*> refs;
     const CoarseOrder& order = an.Coarse(n);
     for (const CoarseStep& s : order.steps) {
@@ -358,6 +367,8 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
       }
     }
     enc.Finish();
+    model.Record(nullptr);
+    if (an.static_tables) payload = EncodeStatic(recorded, CoefficientModel::kStaticContexts);
     out.coarse = FrameSection(kSectionCoarse, 0, payload);
   }
   out.levels.resize(n);
@@ -377,6 +388,10 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
       std::vector<uint8_t> payload(1, uint8_t(alpha));
       std::vector<uint8_t> coded;
       RangeEncoder enc(&coded);
+      if (an.static_tables) {
+        recorded.clear();
+        model_try->Record(&recorded);
+      }
       for (size_t i = 0; i < row_count; ++i) {
         const uint32_t v = rec.vertices[i];
         const uint32_t* link = rec.links.data() + rec.link_offsets[i];
@@ -388,6 +403,8 @@ CoefficientSections EncodeCoefficients(const Analysis& an, const Trial& t, uint3
         code(model_try.get(), &enc, kind, v, rv, refs.data(), int(m));
       }
       enc.Finish();
+      model_try->Record(nullptr);
+      if (an.static_tables) coded = EncodeStatic(recorded, CoefficientModel::kStaticContexts);
       payload.insert(payload.end(), coded.begin(), coded.end());
       if (best_payload.empty() || payload.size() < best_payload.size()) {
         best_payload = std::move(payload);
@@ -453,7 +470,7 @@ double QuantizationError(const Trial& t, const std::vector<int32_t>& q) {
 // the direction that shrinks the stream and stops at the first count that does not.
 Coded CodeTrial(const Analysis& an, const Trial& t, uint32_t n_lo, uint32_t n_hi, double offset, bool want_max,
                 uint32_t start) {
-  size_t basis = FrameSection(kSectionBasis, 0, EncodeBasisPayload(t.basis)).size() +
+  size_t basis = FrameSection(kSectionBasis, 0, EncodeBasisPayload(t.basis, an.static_tables)).size() +
                  size_t(an.container_bytes_per_basis * double(t.K));
   std::vector<size_t> sizes(n_hi + 1, 0);
   // Only the best count's coefficients are kept (each candidate's are V x K integers).
@@ -547,6 +564,7 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
   an.F = mesh.frame_count;
   an.container_bytes_per_basis = std::max(0.0, options.container_bytes_per_basis);
   an.rdo_lambda = std::max(0.0, options.rdo_lambda);
+  an.static_tables = options.static_tables;
   const uint32_t V = an.V, F = an.F, D = 3 * F;
   Progress(options, 0.0, "pca");
   an.X.resize(V, D);
@@ -761,10 +779,12 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
   h.basis_count = best.K;
   h.level_count = n;
   h.step = float(best.step);
+  if (an.static_tables) h.flags |= kFlagStaticTables;
   for (uint32_t s = 1; s <= n; ++s) h.level_vertex_counts.push_back(uint32_t(an.decimation.levels[s - 1].vertices.size()));
   result->sections.clear();
   result->sections.push_back({SectionKind::kHeader, 0, WriteHeaderSection(h)});
-  result->sections.push_back({SectionKind::kBasis, 0, FrameSection(kSectionBasis, 0, EncodeBasisPayload(best.basis))});
+  result->sections.push_back(
+      {SectionKind::kBasis, 0, FrameSection(kSectionBasis, 0, EncodeBasisPayload(best.basis, an.static_tables))});
   result->sections.push_back({SectionKind::kGrouping, 0, an.grouping_sections[n]});
   result->sections.push_back({SectionKind::kCoarse, 0, cs.coarse});
   for (uint32_t s = n; s >= 1; --s) result->sections.push_back({SectionKind::kLevel, s, cs.levels[s - 1]});
@@ -822,7 +842,7 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
   if (ReadHeaderSection(result->sections[0].bytes.data(), result->sections[0].bytes.size(), &h, &msg) != MPK_OK) {
     return Status::Error(StatusCode::kInternal, "re-reading the HEADER failed: " + msg);
   }
-  h.flags = kFlagConnectivity;
+  h.flags |= kFlagConnectivity;
   result->sections[0].bytes = WriteHeaderSection(h);
   result->sections.insert(result->sections.begin() + 1,
                           EncodedSection{SectionKind::kConnectivity, 0, FrameSection(kSectionConnectivity, 0, ce.bytes)});
