@@ -129,7 +129,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const double kTargets[4] = {0.5, 2.0, 10.0, 40.0};
   const double target = kTargets[(b3 >> 4) & 3];
 
+  // Static-table coding (bitstream 1.2, spec A.16) for both encodings when b1 bit 7 is set.
+  const bool static_tables = (b1 & 0x80) != 0;
   morphpack::EncoderOptions fixed;
+  fixed.static_tables = static_tables;
   fixed.rate_control = morphpack::EncoderOptions::RateControl::kFixed;
   fixed.basis_count = K;
   fixed.step = step;
@@ -138,6 +141,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (EncodeTwice(m, fixed, &r)) Decode(m, r);
 
   morphpack::EncoderOptions kg;
+  kg.static_tables = static_tables;
   kg.rate_control = morphpack::EncoderOptions::RateControl::kTargetKG;
   kg.target_kg = target;
   kg.max_levels = levels;

@@ -6,7 +6,8 @@
 // stream (bits 3-4), with bit 5 set, hands the rest unframed to the decoder as the whole
 // section (to fuzz the framing itself), and with bit 6 set takes the seed stream's variant
 // with a CONNECTIVITY section (bitstream 1.1, spec A.15: the triangle list in the stream,
-// section 1; the decoder is then created without triangles). The rest is the payload.
+// section 1; the decoder is then created without triangles), and with bit 7 set the variant
+// with static-table coding (bitstream 1.2, spec A.16). The rest is the payload.
 //
 // Beyond "no crash", it checks the C API's contract that a failed section leaves the decoder
 // as it was: when the mutated section is rejected, the original section must then be accepted,
@@ -34,12 +35,12 @@ bool InStream(const morphpack_fuzz::SeedStream& s) {
   return s.encoded.sections.size() > 1 && s.encoded.sections[1].kind == morphpack::SectionKind::kConnectivity;
 }
 
-const Reference& GetReference(int i, bool connectivity) {
-  static std::unique_ptr<Reference> refs[2][morphpack_fuzz::kSeedStreamCount];
-  std::unique_ptr<Reference>& slot = refs[connectivity ? 1 : 0][i];
+const Reference& GetReference(int i, bool connectivity, bool static_tables) {
+  static std::unique_ptr<Reference> refs[2][2][morphpack_fuzz::kSeedStreamCount];
+  std::unique_ptr<Reference>& slot = refs[connectivity ? 1 : 0][static_tables ? 1 : 0][i];
   if (!slot) {
     auto r = std::make_unique<Reference>();
-    r->seed = morphpack_fuzz::MakeSeedStream(i, connectivity);
+    r->seed = morphpack_fuzz::MakeSeedStream(i, connectivity, static_tables);
     morphpack_fuzz::Check(InStream(r->seed) == connectivity);
     const auto& secs = r->seed.encoded.sections;
     const std::vector<uint32_t> none;
@@ -75,7 +76,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   const uint8_t selector = data[0];
   const bool connectivity = (selector & 0x40) != 0;
-  const Reference& ref = GetReference((selector >> 3) & 3, connectivity);
+  const bool static_tables = (selector & 0x80) != 0;
+  const Reference& ref = GetReference((selector >> 3) & 3, connectivity, static_tables);
   const auto& secs = ref.seed.encoded.sections;
   static const std::vector<uint32_t> kNone;
   const auto& tris = connectivity ? kNone : ref.seed.mesh.triangles;

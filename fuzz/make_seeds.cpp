@@ -57,13 +57,15 @@ int main(int argc, char** argv) {
   // fuzz_sections: selector byte (section i, seed stream s, bit 6: the variant with a
   // CONNECTIVITY section) + the section's payload; fuzz_container: the same streams packed
   // (container version 1, or version 2 without a triangle list).
-  for (int conn = 0; conn < 2; ++conn) {
-    const std::string suffix = conn ? "_conn" : "";
+  // Bit 7 of the selector (and the _static suffix): static-table coding (spec A.16).
+  for (int variant = 0; variant < 4; ++variant) {
+    const int conn = variant & 1, st = variant >> 1;
+    const std::string suffix = std::string(conn ? "_conn" : "") + (st ? "_static" : "");
     for (int s = 0; s < morphpack_fuzz::kSeedStreamCount; ++s) {
-      morphpack_fuzz::SeedStream seed = morphpack_fuzz::MakeSeedStream(s, conn != 0);
+      morphpack_fuzz::SeedStream seed = morphpack_fuzz::MakeSeedStream(s, conn != 0, st != 0);
       const auto& secs = seed.encoded.sections;
       for (size_t i = 0; i < secs.size() && i < 8; ++i) {
-        std::vector<uint8_t> b{uint8_t((conn << 6) | (s << 3) | int(i))};
+        std::vector<uint8_t> b{uint8_t((st << 7) | (conn << 6) | (s << 3) | int(i))};
         b.insert(b.end(), secs[i].bytes.begin() + 2, secs[i].bytes.end() - 4);
         WriteFile(out / "fuzz_sections" / (std::string(ShapeName(s)) + suffix + "_section" + std::to_string(i)), b);
       }

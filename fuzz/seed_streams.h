@@ -28,7 +28,8 @@ constexpr int kSeedStreamCount = 4;
 // connectivity_in_stream: HEADER flag bit 0, a CONNECTIVITY section after the HEADER, spec
 // A.15); mesh is then renumbered to the stream's vertex order and its triangles are the
 // decoder's, and mpk_decoder_create takes no triangle list.
-inline SeedStream MakeSeedStream(int i, bool connectivity = false) {
+// With `static_tables`, the stream uses static-table coding (bitstream 1.2, spec A.16).
+inline SeedStream MakeSeedStream(int i, bool connectivity = false, bool static_tables = false) {
   using morphpack::SampleShape;
   static const SampleShape kShapes[kSeedStreamCount] = {SampleShape::kBlob, SampleShape::kSheet,
                                                         SampleShape::kComponents, SampleShape::kNonManifold};
@@ -40,6 +41,7 @@ inline SeedStream MakeSeedStream(int i, bool connectivity = false) {
   o.step = 0.0;
   o.max_levels = 3;
   o.connectivity_in_stream = connectivity;
+  o.static_tables = static_tables;
   morphpack::Status st = morphpack::Encode(s.mesh, o, &s.encoded);
   if (!st.ok()) {
     std::fprintf(stderr, "seed stream %d%s: %s\n", i, connectivity ? " (connectivity)" : "", st.message.c_str());

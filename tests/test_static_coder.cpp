@@ -40,6 +40,13 @@ std::vector<StaticSymbol> MixedSymbols(size_t n, uint32_t contexts, uint32_t see
   return out;
 }
 
+// A section's last four bytes made its CRC-32 again (spec A.2.2), so that an altered byte
+// reaches the decoder behind it.
+void Reframe(std::vector<uint8_t>* section) {
+  const uint32_t crc = Crc32(section->data(), section->size() - 4);
+  for (int i = 0; i < 4; ++i) (*section)[section->size() - 4 + size_t(i)] = uint8_t(crc >> (8 * i));
+}
+
 int DecodeAll(const std::vector<uint8_t>& payload, uint32_t contexts, const std::vector<StaticSymbol>& symbols,
               std::vector<int32_t>* values, std::string* message) {
   StaticDecoder dec;
@@ -198,8 +205,7 @@ TEST(StaticStreams, MeetTheirKGTargetAndAreRefusedByAnOlderFlagSet) {
   // A reserved flag bit (2) is still refused.
   std::vector<uint8_t> header = r.sections[0].bytes;
   header[8] |= 4;
-  const uint32_t crc = Crc32(header.data(), header.size() - 4);
-  for (int i = 0; i < 4; ++i) header[header.size() - 4 + size_t(i)] = uint8_t(crc >> (8 * i));
+  Reframe(&header);
   mpk_decoder* dec = nullptr;
   EXPECT_EQ(mpk_decoder_create(header.data(), header.size(), mesh.triangles.data(), mesh.triangles.size(), &dec),
             MPK_ERROR_CORRUPT);
@@ -236,16 +242,14 @@ TEST(StaticStreams, DamagedSectionsAreRefusedOrBounded) {
     if (s[0] == kSectionGrouping) continue;
     for (size_t cut = 6; cut < s.size(); cut += 1 + s.size() / 40) {
       std::vector<uint8_t> b(s.begin(), s.begin() + std::ptrdiff_t(cut));
-      const uint32_t crc = Crc32(b.data(), b.size() - 4);
-      for (int i = 0; i < 4; ++i) b[b.size() - 4 + size_t(i)] = uint8_t(crc >> (8 * i));
+      Reframe(&b);
       ++tried;
       refused += run(which, b) != MPK_OK;
     }
     for (int k = 0; k < 40; ++k) {
       std::vector<uint8_t> b = s;
       b[2 + rng() % (b.size() - 6)] ^= uint8_t(1u << (rng() % 8));
-      const uint32_t crc = Crc32(b.data(), b.size() - 4);
-      for (int i = 0; i < 4; ++i) b[b.size() - 4 + size_t(i)] = uint8_t(crc >> (8 * i));
+      Reframe(&b);
       run(which, b);
     }
   }

@@ -1,12 +1,13 @@
 // Static-table residual coding (spec A.16, bitstream 1.2, HEADER flag bit 1).
 //
-// The same integers in the same contexts as the adaptive range coder of A.4.5, coded for a
-// decoder that does less work per value: each integer becomes a token min(|v|, 15) coded by
-// rANS with two interleaved states from a frequency table per context that the section
-// carries, and raw bits (the sign of a non-zero value, the low bits of a large one).
-// A rANS step is a table lookup, a multiply and a rare byte read, against one adaptive binary
-// decision per bit of the binarization; the price is the tables and the lost adaptation,
-// measured in docs/codec-results.md ("Static tables").
+// The integers of BASIS, COARSE and LEVEL, in the order and with the predictions of the
+// adaptive coding (A.4.5), coded for a decoder that does less work per value: each integer is
+// a token (magnitudes 0 .. 7, magnitude classes up to 1023, an escape) coded by rANS with four
+// interleaved states from a frequency table per context that the section carries, plus raw
+// bits (a class's low bits, an escape, the sign of a non-zero value). A rANS step is a table
+// row, a multiply and at most one 16-bit read, on one of four independent chains, against one
+// adaptive binary decision per bit of the binarization on a single chain; the price is the
+// tables and the lost adaptation, measured in docs/codec-results.md ("Static tables").
 #pragma once
 
 #include <cstddef>
