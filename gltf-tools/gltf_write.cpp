@@ -93,6 +93,14 @@ Status PackDocument(Document* doc, const PackOptions& options, PackReport* repor
                   m.accessors[size_t(ai)].bufferView >= 0 && m.accessors[size_t(ai)].count == dm.vertex_count;
     }
     eo.connectivity_in_stream = in_stream;
+    // The error target is checked on decoded positions weighted by how many glTF vertices
+    // each welded vertex stands for, which is what `eval` measures (spec A.12.8); without
+    // welding every weight is 1 and none is passed.
+    if (weld.vertex_count != am.gltf_vertex_count()) {
+      eo.vertex_weights.assign(weld.vertex_count, 0.0);
+      for (const auto& map : weld.vertex_map)
+        for (uint32_t w : map) eo.vertex_weights[w] += 1.0;
+    }
     // Each basis vector adds three target accessors (about 105 bytes of JSON each, with
     // min/max) and three target entries to every primitive: let the search see that cost.
     eo.container_bytes_per_basis = 330.0 * double(m.meshes[size_t(am.mesh)].primitives.size());

@@ -75,6 +75,49 @@ TEST_P(ShapeRoundTrip, MaxErrorModeMeetsTheBound) {
   EXPECT_NEAR(er.max_error, r.stats.max_error, 1e-12);
 }
 
+// vertex_weights (spec A.12.8): the KG target holds for the weighted error, here the mesh
+// with its first 40 vertices counted five times, as the glTF writer counts a welded vertex
+// for each glTF vertex it stands for; bad weights are refused.
+TEST(Codec, TheKGTargetHoldsForTheWeightedError) {
+  const DynamicMesh mesh = MakeSampleSequence(SampleShape::kBlob, 12, 16);
+  EncoderOptions o;
+  o.target_kg = 0.3;
+  o.vertex_weights.assign(mesh.vertex_count, 1.0);
+  for (uint32_t v = 0; v < 40; ++v) o.vertex_weights[v] = 5.0;
+  for (bool in_stream : {false, true}) {
+    o.connectivity_in_stream = in_stream;
+    EncodeResult r = MustEncode(mesh, o);
+    // With the triangles in the stream the decoder returns the stream's vertex order.
+    DynamicMesh d;
+    ASSERT_TRUE(DecodeContainer(PackContainer(mesh, r), &d).ok());
+    const bool renumbered = !r.vertex_order.empty();
+    std::vector<uint32_t> old_of(mesh.vertex_count);
+    for (uint32_t v = 0; v < mesh.vertex_count; ++v) old_of[renumbered ? r.vertex_order[v] : v] = v;
+    // The weighted KG, written out: vertex v repeated weight[v] times.
+    DynamicMesh a, b;
+    a.frame_count = b.frame_count = mesh.frame_count;
+    for (uint32_t f = 0; f < mesh.frame_count; ++f) {
+      for (uint32_t u = 0; u < mesh.vertex_count; ++u) {
+        const uint32_t v = old_of[u];  // u in the decoder's order is the input's vertex v
+        for (int copy = 0; copy < int(o.vertex_weights[v]); ++copy) {
+          a.positions.insert(a.positions.end(), mesh.frame(f) + 3 * v, mesh.frame(f) + 3 * v + 3);
+          b.positions.insert(b.positions.end(), d.frame(f) + 3 * u, d.frame(f) + 3 * u + 3);
+        }
+      }
+    }
+    a.vertex_count = b.vertex_count = uint32_t(a.positions.size() / 3 / mesh.frame_count);
+    EXPECT_LE(KGError(a, b), 0.3) << (in_stream ? "connectivity in the stream" : "plain");
+    EXPECT_NEAR(KGError(a, b), r.stats.kg_error, 1e-9);
+  }
+  EncoderOptions bad = o;
+  bad.vertex_weights.pop_back();
+  EncodeResult r;
+  EXPECT_EQ(Encode(mesh, bad, &r).code, StatusCode::kInvalidArgument);
+  bad = o;
+  bad.vertex_weights[3] = -1;
+  EXPECT_EQ(Encode(mesh, bad, &r).code, StatusCode::kInvalidArgument);
+}
+
 // Meshes of ten vertices, where the binary32 evaluation of the decoder weighs most against
 // the encoder's binary64 error model (fuzz/README.md, F6: KG 0.500002 for a target of 0.5).
 // Every target must hold for the positions the decoder returns, with no tolerance.

@@ -417,7 +417,11 @@ TEST_F(GltfTools, AnimatedMorphSphereKeeps1876VerticesAndWelds482) {
   }
   json ev = ToolJson("eval " + Quote(in) + " " + Quote(P("u.glb")));
   EXPECT_EQ(ev["meshes"][0]["vertices"], 1876);
-  EXPECT_LT(ev["meshes"][0]["kgError"].get<double>(), 0.2);
+  // The target holds where eval measures it, over the 1876 glTF vertices, because the
+  // encoder weighs each welded vertex by the glTF vertices it stands for (spec A.12.8); pack
+  // reports that same figure.
+  EXPECT_LE(ev["meshes"][0]["kgError"].get<double>(), 0.1428);
+  EXPECT_NEAR(ev["meshes"][0]["kgError"].get<double>(), pack["meshes"][0]["kgError"].get<double>(), 1e-6);
 }
 
 TEST_F(GltfTools, MorphStressTestKeepsTwoPrimitivesAndThreeClips) {

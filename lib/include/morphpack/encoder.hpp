@@ -59,6 +59,13 @@ struct EncoderOptions {
   // A 1.0/1.1 decoder refuses such a stream at its HEADER (A.3-5).
   bool static_tables = false;
 
+  // Weight of each vertex in the error the target is checked on (spec A.12.8): the KG error
+  // and its per-frame centroid count vertex v weight[v] times. The glTF writer passes how many
+  // glTF vertices each welded vertex stands for, so that the target holds where `morphpack
+  // eval` measures it (over the glTF vertices, seams split). Empty: 1 each; otherwise one
+  // finite, non-negative weight per vertex, not all zero. The maximum error is unweighted.
+  std::vector<double> vertex_weights;
+
   // Progress callback, called with a fraction in [0, 1] and a phase name; may be empty.
   void (*progress)(double fraction, const char* phase, void* user) = nullptr;
   void* progress_user = nullptr;

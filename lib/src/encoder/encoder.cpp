@@ -197,7 +197,8 @@ struct MeasuredError {
   double max_error = 0;  // relative to the bounding-box diagonal
 };
 
-MeasuredError MeasureDecoded(const DynamicMesh& mesh, const Trial& t, const std::vector<int32_t>& q) {
+MeasuredError MeasureDecoded(const DynamicMesh& mesh, const Trial& t, const std::vector<int32_t>& q,
+                             const std::vector<double>& weights) {
   const uint32_t V = mesh.vertex_count, F = mesh.frame_count, K = t.K;
   std::vector<float> mean_hat, basis_hat;
   DequantizeBasis(t.basis, &mean_hat, &basis_hat);
@@ -214,22 +215,27 @@ MeasuredError MeasureDecoded(const DynamicMesh& mesh, const Trial& t, const std:
     EvaluateFrame(mean_hat.data(), basis_hat.data(), float(t.step), blend.data(), K, V, F, f, out[0], out[1], out[2]);
     const float* p = mesh.frame(f);
     double centroid[3] = {0, 0, 0};
+    double total = 0;
     for (uint32_t v = 0; v < V; ++v) {
-      for (int a = 0; a < 3; ++a) centroid[a] += p[3 * size_t(v) + size_t(a)];
+      const double w = weights.empty() ? 1.0 : weights[v];
+      for (int a = 0; a < 3; ++a) centroid[a] += w * p[3 * size_t(v) + size_t(a)];
+      total += w;
     }
-    for (double& c : centroid) c /= V;
+    for (double& c : centroid) c /= total;
     for (uint32_t v = 0; v < V; ++v) {
-      double sq = 0;
+      const double w = weights.empty() ? 1.0 : weights[v];
+      double sq = 0, spread = 0;
       for (int a = 0; a < 3; ++a) {
         const double x = p[3 * size_t(v) + size_t(a)];
         const double e = x - double(out[a][v]);
         const double c = x - centroid[a];
         sq += e * e;
-        den += c * c;
+        spread += c * c;
         lo[a] = std::min(lo[a], x);
         hi[a] = std::max(hi[a], x);
       }
-      num += sq;
+      num += w * sq;
+      den += w * spread;
       max_sq = std::max(max_sq, sq);
     }
   }
@@ -556,6 +562,19 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
   if (options.rate_control == EncoderOptions::RateControl::kMaxError && !(options.max_error > 0)) {
     return Status::Error(StatusCode::kInvalidArgument, "maximum error must be positive");
   }
+  if (!options.vertex_weights.empty()) {
+    double total = 0;
+    bool ok = options.vertex_weights.size() == mesh.vertex_count;
+    for (double w : options.vertex_weights) {
+      ok = ok && std::isfinite(w) && w >= 0;
+      total += w;
+    }
+    if (!ok || !(total > 0)) {
+      return Status::Error(StatusCode::kInvalidArgument,
+                           "vertex weights: one finite, non-negative weight per vertex (" +
+                               std::to_string(mesh.vertex_count) + "), not all zero");
+    }
+  }
   if (options.max_levels > int(kMaxLevels)) {
     return Status::Error(StatusCode::kInvalidArgument, "at most " + std::to_string(kMaxLevels) + " levels");
   }
@@ -743,7 +762,7 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
   const uint32_t n = best_coded.levels;
   std::vector<int32_t> q;
   CoefficientSections cs = EncodeCoefficients(an, best, n, offset, true, &q);
-  MeasuredError measured = MeasureDecoded(mesh, best, q);
+  MeasuredError measured = MeasureDecoded(mesh, best, q, options.vertex_weights);
   if (options.rate_control != EncoderOptions::RateControl::kFixed) {
     // The target holds for the decoded positions, not only for the analytic estimate the
     // search used (A.12.8): while the measured error is above it, the step shrinks by the
@@ -769,7 +788,7 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
       }
       best = std::move(t);
       cs = EncodeCoefficients(an, best, n, offset, true, &q);
-      measured = MeasureDecoded(mesh, best, q);
+      measured = MeasureDecoded(mesh, best, q, options.vertex_weights);
     }
   }
   StreamHeader h;
@@ -835,7 +854,13 @@ Status Encode(const DynamicMesh& mesh, const EncoderOptions& options, EncodeResu
   if (!st.ok()) return st;
   DynamicMesh renumbered = RenumberVertices(mesh, ce.new_from_old);
   renumbered.triangles = ce.triangles;  // the decoder's order of the same triangles
-  st = EncodeCore(renumbered, options, result);
+  EncoderOptions renumbered_options = options;
+  if (options.vertex_weights.size() == mesh.vertex_count) {
+    for (uint32_t v = 0; v < mesh.vertex_count; ++v) {
+      renumbered_options.vertex_weights[ce.new_from_old[v]] = options.vertex_weights[v];
+    }
+  }
+  st = EncodeCore(renumbered, renumbered_options, result);
   if (!st.ok()) return st;
   StreamHeader h;
   std::string msg;
