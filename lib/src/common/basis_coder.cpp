@@ -98,8 +98,8 @@ std::vector<uint8_t> EncodeBasisPayload(const QuantizedBasis& basis, bool static
 
 namespace {
 
-// The values part in static-table form (spec A.16): the loop of A.5.2 with the integers
-// from a StaticDecoder over the same 28 contexts.
+// The values part in static-table form (spec A.16.4): the loop of A.5.2 with the integers
+// from a StaticDecoder, one context per vector class (7).
 int DecodeStaticValues(const uint8_t* data, size_t size, QuantizedBasis* basis, std::string* message) {
   const size_t vectors = size_t(basis->basis_count) + 1;
   const uint32_t F = basis->frame_count;
@@ -126,17 +126,13 @@ int DecodeStaticValues(const uint8_t* data, size_t size, QuantizedBasis* basis, 
         *message = "BASIS: " + why + " (vector " + std::to_string(i) + ")";
         return e;
       }
-      int64_t p1 = 0, p2 = 0;
       for (uint32_t f = 0; f < F; ++f) {
-        const int64_t pred = order == 0 || f == 0 ? 0 : (order == 1 || f == 1 ? p1 : 2 * p1 - p2);
-        const int64_t q = pred + axis[f];
+        const int64_t q = Predict(axis, f, order) + axis[f];
         if (q > kMaxBasisQuantized || q < -kMaxBasisQuantized) {
           *message = "BASIS: quantized value out of range in vector " + std::to_string(i);
           return MPK_ERROR_CORRUPT;
         }
         axis[f] = int32_t(q);
-        p2 = p1;
-        p1 = q;
       }
     }
   }
@@ -182,7 +178,6 @@ int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, 
       // stays in registers across the F values.
       RangeDecoder local = dec;
       int32_t previous = 0;
-      int64_t p1 = 0, p2 = 0;  // axis[f-1], axis[f-2]
       int result = MPK_OK;
       for (uint32_t f = 0; f < F; ++f) {
         int32_t r;
@@ -191,17 +186,13 @@ int DecodeBasisPayload(const uint8_t* data, size_t size, QuantizedBasis* basis, 
           result = local.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT;
           break;
         }
-        // The predictor of A.5.2: order 2 from f = 2 on, order 1 (or 2 at f = 1) from f = 1.
-        const int64_t pred = order == 0 || f == 0 ? 0 : (order == 1 || f == 1 ? p1 : 2 * p1 - p2);
-        const int64_t q = pred + r;
+        const int64_t q = Predict(axis, f, order) + r;
         if (q > kMaxBasisQuantized || q < -kMaxBasisQuantized) {
           *message = "BASIS: quantized value out of range in vector " + std::to_string(i);
           result = MPK_ERROR_CORRUPT;
           break;
         }
         axis[f] = int32_t(q);
-        p2 = p1;
-        p1 = q;
         previous = r;
       }
       dec = local;

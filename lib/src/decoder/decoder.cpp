@@ -162,17 +162,48 @@ mpk_result AddGrouping(mpk_decoder* d, const SectionView& s) {
   return MPK_OK;
 }
 
+// The residuals of one COARSE or LEVEL payload: range-coded with the adaptive contexts
+// (A.4, A.8.4), or static tables (A.16) when the HEADER's flag bit 1 says so. The two
+// sections read their vertices through this, so neither cares which coding it is.
+class ResidualReader {
+ public:
+  ResidualReader(bool is_static, const uint8_t* data, size_t size)
+      : static_(is_static), range_(data, is_static ? 0 : size), data_(data), size_(size) {}
+  // Static tables only: reads their tables (A.16.1, A.16.2); MPK_OK or a failure with `why`.
+  int Init(std::string* why) {
+    return static_ ? tables_.Init(data_, size_, CoefficientModel::kStaticContexts, why) : MPK_OK;
+  }
+  bool Read(CoefficientModel* model, int kind, int32_t* r, const int32_t* const* refs, int n) {
+    return static_ ? model->DecodeStatic(&tables_, r, refs, n) : model->Decode(&range_, kind, r, refs, n);
+  }
+  // After a failed Read: its result code and words.
+  int Error(std::string* why) const {
+    if (static_) return tables_.Error(why);
+    *why = "residuals end early or are corrupt";
+    return range_.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT;
+  }
+  // The end-of-section rule (A.4-4, or A.16-6 and A.16-7).
+  int Finish(std::string* why) const {
+    if (static_) return tables_.Finish(why);
+    if (range_.AtExactEnd()) return MPK_OK;
+    *why = range_.Failed() ? "range-coded data ends early or is corrupt" : "bytes left after the last vertex";
+    return range_.Truncated() ? MPK_ERROR_TRUNCATED : (range_.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING);
+  }
+
+ private:
+  bool static_;
+  RangeDecoder range_;
+  StaticDecoder tables_;
+  const uint8_t* data_;
+  size_t size_;
+};
+
 mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
   const uint32_t K = d->K();
   std::vector<int32_t> q(size_t(d->V()) * K, 0), res(size_t(d->V()) * K, 0);
-  const bool is_static = d->header.has_static_tables();
-  RangeDecoder dec(s.payload, is_static ? 0 : s.payload_size);
-  StaticDecoder sdec;
+  ResidualReader reader(d->header.has_static_tables(), s.payload, s.payload_size);
   std::string why;
-  if (is_static) {
-    const int e = sdec.Init(s.payload, s.payload_size, CoefficientModel::kStaticContexts, &why);
-    if (e != MPK_OK) return Fail(d, e, "COARSE: " + why);
-  }
+  if (const int e = reader.Init(&why)) return Fail(d, e, "COARSE: " + why);
   auto model_ptr = std::make_unique<CoefficientModel>(CoefficientClasses(d->qbasis.steps));
   CoefficientModel& model = *model_ptr;
   std::vector<int64_t> pred(K);
@@ -182,14 +213,9 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
     PredictCoarse(step, ref_ids, q.data(), K, pred.data());
     CoarseRefs(step, ref_ids, res.data(), K, &refs);
     int32_t* r = res.data() + size_t(step.vertex) * K;
-    if (is_static) {
-      if (!model.DecodeStatic(&sdec, r, refs.data(), int(refs.size()))) {
-        const int e = sdec.Error(&why);
-        return Fail(d, e, "COARSE: " + why + " at vertex " + std::to_string(step.vertex));
-      }
-    } else if (!model.Decode(&dec, kResidualCoarse, r, refs.data(), int(refs.size()))) {
-      return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
-                  "COARSE: residuals end early or are corrupt at vertex " + std::to_string(step.vertex));
+    if (!reader.Read(&model, kResidualCoarse, r, refs.data(), int(refs.size()))) {
+      const int e = reader.Error(&why);
+      return Fail(d, e, "COARSE: " + why + " at vertex " + std::to_string(step.vertex));
     }
     int32_t* out = q.data() + size_t(step.vertex) * K;
     for (uint32_t k = 0; k < K; ++k) {
@@ -200,13 +226,7 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
       out[k] = int32_t(v);
     }
   }
-  if (is_static) {
-    const int e = sdec.Finish(&why);
-    if (e != MPK_OK) return Fail(d, e, "COARSE: " + why);
-  } else if (!dec.AtExactEnd()) {
-    return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
-                dec.Failed() ? "COARSE: range-coded data ends early or is corrupt" : "COARSE: bytes left after the last vertex");
-  }
+  if (const int e = reader.Finish(&why)) return Fail(d, e, "COARSE: " + why);
   d->model = std::move(model_ptr);
   d->q = std::move(q);
   d->unrefined_from = d->header.level_count;
@@ -261,14 +281,9 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     }
   } guard{rec.vertices, saved_q, saved_res, q, res, K};
   LevelLaplacians laplacians(coarser, q.data(), K, d->V(), rec.links.size());
-  const bool is_static = d->header.has_static_tables();
-  RangeDecoder dec(s.payload + 1, is_static ? 0 : s.payload_size - 1);
-  StaticDecoder sdec;
+  ResidualReader reader(d->header.has_static_tables(), s.payload + 1, s.payload_size - 1);
   std::string why;
-  if (is_static) {
-    const int e = sdec.Init(s.payload + 1, s.payload_size - 1, CoefficientModel::kStaticContexts, &why);
-    if (e != MPK_OK) return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why);
-  }
+  if (const int e = reader.Init(&why)) return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why);
   auto model_ptr = std::make_unique<CoefficientModel>(*d->model);
   CoefficientModel& model = *model_ptr;
   std::vector<int64_t> pred(K);
@@ -282,14 +297,9 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
     refs.resize(n);
     for (uint32_t j = 0; j < n; ++j) refs[j] = res.data() + size_t(link[j]) * K;
     int32_t* r = res.data() + size_t(v) * K;
-    if (is_static) {
-      if (!model.DecodeStatic(&sdec, r, refs.data(), int(n))) {
-        const int e = sdec.Error(&why);
-        return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why + " at vertex " + std::to_string(v));
-      }
-    } else if (!model.Decode(&dec, kind, r, refs.data(), int(n))) {
-      return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
-                  "LEVEL " + std::to_string(step) + ": residuals end early or are corrupt at vertex " + std::to_string(v));
+    if (!reader.Read(&model, kind, r, refs.data(), int(n))) {
+      const int e = reader.Error(&why);
+      return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why + " at vertex " + std::to_string(v));
     }
     int32_t* out = q.data() + size_t(v) * K;
     for (uint32_t k = 0; k < K; ++k) {
@@ -301,13 +311,7 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
       out[k] = int32_t(value);
     }
   }
-  if (is_static) {
-    const int e = sdec.Finish(&why);
-    if (e != MPK_OK) return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why);
-  } else if (!dec.AtExactEnd()) {
-    return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
-                "LEVEL " + std::to_string(step) + (dec.Failed() ? ": range-coded data ends early or is corrupt" : ": bytes left after the last vertex"));
-  }
+  if (const int e = reader.Finish(&why)) return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why);
   guard.committed = true;
   d->model = std::move(model_ptr);
   d->unrefined_from = step - 1;
