@@ -1217,3 +1217,6 @@ export function decodeContainer(u8, onSection = null) {
   if (c.sections.length < h.sectionCount) fail('A.10-9', TRUNCATED, `${c.sections.length} sections, the HEADER needs ${h.sectionCount}`);
   return d;
 }
+
+// Internals, exported for the tests of the spec's worked examples (not part of the API).
+export const internals = { RangeDecoder, newModels, INT_MODELS, ReplayMesh, traverseCoarse, decodeConnectivity, StaticDecoder };
