@@ -7,6 +7,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/setup.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j2 --target morphpack
+bash scripts/build-wasm.sh   # the WebAssembly decoder of the npm package in js/
 mkdir -p out
 mp=build/gltf-tools/morphpack
 "$mp" sample -o out/sample.glb

@@ -12,6 +12,8 @@ DEB_PACKAGES=(
   libdraco-dev draco libcgal-dev libgmp-dev libmpfr-dev libglm-dev libmeshoptimizer-dev
   libgtest-dev googletest zstd libzstd-dev xz-utils
   clang libclang-rt-14-dev
+  # The WebAssembly decoder (scripts/build-wasm.sh): clang 14's wasm32-wasi target, wasm-opt.
+  wasi-libc libc++-14-dev-wasm32 libc++abi-14-dev-wasm32 libclang-rt-14-dev-wasm32 lld-14 binaryen
 )
 
 missing=()
@@ -40,6 +42,20 @@ if [ ! -x "$here/tools/node/node_modules/.bin/gltf-validator" ] && [ ! -f "$here
   (cd "$here/tools/node" && [ -f package.json ] || echo '{"name":"morphpack-tools","private":true}' > package.json)
   (cd "$here/tools/node" && npm install --silent --no-audit --no-fund gltf-validator@2.0.0-dev.3.10 gltfpack@1.3.0 >&2) || \
     echo "setup: warning: npm install failed; conformance and bench steps that need node tools will say so" >&2
+fi
+# The npm package in js/ (morphpack): its devDependencies (three, playwright-core, meshoptimizer)
+# from js/package-lock.json into js/node_modules. Skipped when node_modules is newer than the lock.
+if [ -f "$here/js/package-lock.json" ]; then
+  node_major="$(node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0)"
+  if [ "$node_major" -lt 18 ]; then
+    echo "setup: warning: node $(node --version 2>/dev/null) is older than 18, which js/ needs" >&2
+  fi
+  if [ ! -f "$here/js/node_modules/.package-lock.json" ] || \
+     [ "$here/js/package-lock.json" -nt "$here/js/node_modules/.package-lock.json" ]; then
+    echo "setup: installing the npm packages of js/ (npm ci)" >&2
+    (cd "$here/js" && npm ci --silent --no-audit --no-fund >&2) || \
+      echo "setup: warning: npm ci in js/ failed; the JavaScript tests will fail" >&2
+  fi
 fi
 # numpy and matplotlib are used only for the benchmark's plots.
 if ! python3 -c "import numpy, matplotlib" 2>/dev/null; then

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Quick start, second command: builds and passes the whole test suite, twice: the release
 # build with warnings as errors, then the AddressSanitizer + UndefinedBehaviorSanitizer build
-# (set MORPHPACK_SKIP_SANITIZERS=1 to run only the first). Installs what is missing first.
+# (set MORPHPACK_SKIP_SANITIZERS=1 to run only the first). Between the two, once: the
+# WebAssembly decoder and the JavaScript tests of js/ (Node, then headless Chromium).
+# Installs what is missing first.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/setup.sh
@@ -11,6 +13,10 @@ echo "== release build (warnings as errors)"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DMORPHPACK_WERROR=ON >/dev/null
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
+
+echo "== WebAssembly decoder and the npm package (js/: Node tests, then Chromium)"
+bash scripts/build-wasm.sh
+(cd js && npm test)
 
 if [ "${MORPHPACK_SKIP_SANITIZERS:-0}" != 1 ]; then
   echo "== sanitizer build (ASan + UBSan, warnings as errors)"

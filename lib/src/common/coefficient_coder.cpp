@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "common/bitstream.h"
+
 namespace morphpack {
 
 std::vector<uint8_t> CoefficientClasses(const std::vector<float>& basis_steps) {
@@ -158,16 +160,6 @@ bool CoefficientModel::DecodeStatic(StaticDecoder* dec, int32_t* residual, const
 
 namespace morphpack {
 
-namespace {
-// Per-thread scratch of PredictCoarse's 32-bit sums (no allocation per vertex; the decoder
-// may run on several threads, one stream each).
-int32_t* Scratch32(uint32_t K) {
-  thread_local std::vector<int32_t> scratch;
-  if (scratch.size() < K) scratch.resize(K);
-  return scratch.data();
-}
-}  // namespace
-
 void PredictCoarse(const CoarseStep& step, const uint32_t* refs, const int32_t* q, uint32_t K, int64_t* out) {
   auto row = [&](uint32_t i) { return q + size_t(refs[i]) * K; };
   switch (step.predictor) {
@@ -184,11 +176,13 @@ void PredictCoarse(const CoarseStep& step, const uint32_t* refs, const int32_t* 
       // m parallelograms a + b - c, averaged with the rounding of spec A.8.3. Sums over
       // contiguous rows first (the decoder's hot loop), then the rounding.
       const uint32_t m = step.ref_count / 3;
-      if (m <= 16) {
+      if (m <= 16 && K <= kMaxBasis) {
         // |q| <= 2^24 (A.8.2), so each a + b - c is below 3 * 2^24 in magnitude and 16 of
         // them below 2^30: the sums are exact in 32 bits, which vectorise without the
-        // 64-bit sign extensions (the usual case: a vertex has a handful of gates).
-        int32_t* acc = Scratch32(K);
+        // 64-bit sign extensions (the usual case: a vertex has a handful of gates). The
+        // scratch is on the stack (4 KiB, K <= kMaxBasis in every valid stream): no
+        // allocation per vertex, no per-thread state (which the WebAssembly build lacks).
+        int32_t acc[kMaxBasis];
         for (uint32_t k = 0; k < K; ++k) acc[k] = 0;
         for (uint32_t i = 0; i < m; ++i) {
           const int32_t* a = row(3 * i);

@@ -19,6 +19,18 @@
 
 using namespace morphpack;
 
+// Out-of-memory handling. With C++ exceptions, an allocation failure is caught and returned
+// as MPK_ERROR_MEMORY. Without them (the WebAssembly build: the wasm32 libc++abi has no
+// __cxa_throw) a failed allocation aborts, so a loader there must bound the memory a stream
+// needs from its header before decoding (js/morphpack_decoder.js does).
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
+#define MPK_TRY try
+#define MPK_CATCH_BAD_ALLOC catch (const std::bad_alloc&)
+#else
+#define MPK_TRY if (true)
+#define MPK_CATCH_BAD_ALLOC else
+#endif
+
 struct mpk_decoder {
   StreamHeader header;
   std::vector<uint32_t> indices;
@@ -87,9 +99,9 @@ void PredictUnrefined(uint32_t first_unrefined_step, const std::vector<LevelReco
 // Brings q to the state A.8.5 defines after the sections decoded so far.
 mpk_result Materialize(const mpk_decoder* d) {
   if (d->unrefined_from == 0) return MPK_OK;
-  try {
+  MPK_TRY {
     PredictUnrefined(d->unrefined_from, d->levels, d->K(), &d->q);
-  } catch (const std::bad_alloc&) {
+  } MPK_CATCH_BAD_ALLOC {
     return MPK_ERROR_MEMORY;  // q is unchanged but for rows that are re-predicted anyway
   }
   d->unrefined_from = 0;
@@ -365,7 +377,7 @@ mpk_result mpk_decoder_create(const void* header, size_t header_size, const uint
   if (out == nullptr) return MPK_ERROR_ARGUMENT;
   *out = nullptr;
   if (header == nullptr || (triangles == nullptr && index_count != 0)) return MPK_ERROR_ARGUMENT;
-  try {
+  MPK_TRY {
     auto d = std::make_unique<mpk_decoder>();
     std::string msg;
     int r = ReadHeaderSection(static_cast<const uint8_t*>(header), header_size, &d->header, &msg);
@@ -386,7 +398,7 @@ mpk_result mpk_decoder_create(const void* header, size_t header_size, const uint
     d->indices.assign(triangles, triangles + index_count);
     *out = d.release();
     return MPK_OK;
-  } catch (const std::bad_alloc&) {
+  } MPK_CATCH_BAD_ALLOC {
     return MPK_ERROR_MEMORY;
   }
 }
@@ -394,7 +406,7 @@ mpk_result mpk_decoder_create(const void* header, size_t header_size, const uint
 mpk_result mpk_decoder_add_section(mpk_decoder* d, const void* data, size_t size) {
   if (d == nullptr || (data == nullptr && size != 0)) return MPK_ERROR_ARGUMENT;
   d->message.clear();
-  try {
+  MPK_TRY {
     SectionView s;
     std::string msg;
     int r = ParseSection(static_cast<const uint8_t*>(data), size, &s, &msg);
@@ -424,7 +436,7 @@ mpk_result mpk_decoder_add_section(mpk_decoder* d, const void* data, size_t size
       d->blend_valid = false;
     }
     return res;
-  } catch (const std::bad_alloc&) {
+  } MPK_CATCH_BAD_ALLOC {
     return Fail(d, MPK_ERROR_MEMORY, "out of memory");
   }
 }
@@ -480,7 +492,7 @@ mpk_result mpk_decoder_get_positions(const mpk_decoder* d, uint32_t frame, float
   if (dst == nullptr || stride < 3 || frame >= d->header.frame_count) return MPK_ERROR_ARGUMENT;
   const uint32_t K = d->K(), F = d->header.frame_count;
   const uint32_t V = d->V();
-  try {
+  MPK_TRY {
     if (!d->blend_valid) {
       d->blend_cache.resize(size_t(K) * V);
       for (uint32_t v = 0; v < V; ++v) {
@@ -500,7 +512,7 @@ mpk_result mpk_decoder_get_positions(const mpk_decoder* d, uint32_t frame, float
       o[1] = y[v];
       o[2] = z[v];
     }
-  } catch (const std::bad_alloc&) {
+  } MPK_CATCH_BAD_ALLOC {
     return MPK_ERROR_MEMORY;
   }
   return MPK_OK;
@@ -510,7 +522,7 @@ mpk_result mpk_decoder_get_triangles(const mpk_decoder* d, uint32_t* dst, size_t
   if (d == nullptr) return MPK_ERROR_ARGUMENT;
   if (!d->CoarseDone()) return MPK_ERROR_ORDER;
   if (count == nullptr) return MPK_ERROR_ARGUMENT;
-  try {
+  MPK_TRY {
     std::vector<Triangle> tris = d->mesh->TrianglesAtStep(d->header.level_count - d->refined);
     *count = tris.size();
     if (dst == nullptr) return MPK_OK;
@@ -519,7 +531,7 @@ mpk_result mpk_decoder_get_triangles(const mpk_decoder* d, uint32_t* dst, size_t
       for (int i = 0; i < 3; ++i) dst[3 * t + size_t(i)] = tris[t][size_t(i)];
     }
     return MPK_OK;
-  } catch (const std::bad_alloc&) {
+  } MPK_CATCH_BAD_ALLOC {
     return MPK_ERROR_MEMORY;
   }
 }
@@ -567,7 +579,7 @@ mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out
   // Declared sizes against the bytes present, before any allocation.
   if (index_bytes + total > in.Remaining()) return MPK_ERROR_TRUNCATED;
   if (index_bytes + total < in.Remaining()) return MPK_ERROR_TRAILING;
-  try {
+  MPK_TRY {
     std::vector<uint32_t> indices(size_t(index_bytes / 4));
     for (auto& i : indices) in.U32(&i);
     const uint8_t* p = in.Current();
@@ -602,7 +614,7 @@ mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out
     }
     *out = d;
     return MPK_OK;
-  } catch (const std::bad_alloc&) {
+  } MPK_CATCH_BAD_ALLOC {
     return MPK_ERROR_MEMORY;
   }
 }
