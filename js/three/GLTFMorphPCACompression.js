@@ -1,0 +1,1256 @@
+// three.js GLTFLoader plugin for EXT_morph_pca_compression (spec/README.md).
+//
+//   import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+//   import { MorphpackDecoder } from 'morphpack';
+//   import { GLTFMorphPCACompression } from 'morphpack/three';
+//   const loader = new GLTFLoader();
+//   loader.register( ( parser ) => new GLTFMorphPCACompression( parser, MorphpackDecoder ) );
+//
+// What it does per compressed mesh: decodes the stream (HEADER .. LEVEL 1, spec section 8) and
+// supplies the decoded form of spec section 2 to the accessors three.js has already built
+// (base POSITION, 3K + 3 morph targets, clip weights), so the meshes, materials, names and clips
+// are the ones GLTFLoader makes of the unpacked file. Then, per primitive, one of two paths:
+//   'morph': three.js's own GPU morph targets (3K + 3 array-texture layers);
+//   'cpu':   no morph targets on the geometry; the positions (and normals) of the current
+//            morphTargetInfluences are evaluated on the CPU into the position attribute before
+//            each render (Object3D.onBeforeRender), or by GLTFMorphPCACompression.update(root).
+// The mixer drives mesh.morphTargetInfluences in both. Bounds come from every decoded frame.
+//
+// Hooks used: beforeRoot, loadBufferView, loadMesh, loadAnimation, afterRoot (public plugin
+// hooks); parser methods used: getDependency, loadMesh, loadAnimation (the defaults, as
+// three's own GLTFMeshGpuInstancing calls parser.createNodeMesh).
+
+import { Box3, BufferGeometry, Sphere, Vector3 } from 'three';
+import * as R from './rules.js';
+
+export { RULE_CODES, MorphPCARuleError, EXTENSION_NAME } from './rules.js';
+
+const NAME = R.EXTENSION_NAME;
+const CODES = R.RULE_CODES;
+
+// WebGL2's guaranteed minimum of MAX_ARRAY_TEXTURE_LAYERS (one layer per morph target in three.js).
+const WEBGL2_MIN_ARRAY_TEXTURE_LAYERS = 256;
+// Vertex uniform vectors a three.js material uses besides morphTargetInfluences[] (one vector
+// per float in GLSL ES packing): matrices, morphTargetBaseInfluence, uv transforms, margin.
+const UNIFORM_RESERVE = 64;
+
+// The state of every geometry this plugin drives, for update() and the render hook.
+const geometryStates = new WeakMap();
+
+function ruleError( code, pointer, message, cause ) {
+
+	return new R.MorphPCARuleError( code, pointer, message, cause );
+
+}
+
+function abortError( reason ) {
+
+	const e = ruleError( CODES.ABORTED, '', 'loading was aborted' + ( reason && reason.message ? ': ' + reason.message : '' ) );
+	e.name = 'AbortError';
+	return e;
+
+}
+
+/** The morph target limit of a WebGLRenderer (array-texture layers, vertex uniform vectors). */
+export function morphTargetLimit( renderer ) {
+
+	if ( ! renderer || typeof renderer.getContext !== 'function' ) return undefined;
+	const gl = renderer.getContext();
+	if ( ! gl || typeof gl.getParameter !== 'function' ) return undefined;
+	const layers = gl.getParameter( gl.MAX_ARRAY_TEXTURE_LAYERS ) || WEBGL2_MIN_ARRAY_TEXTURE_LAYERS;
+	const uniforms = renderer.capabilities?.maxVertexUniforms ?? gl.getParameter( gl.MAX_VERTEX_UNIFORM_VECTORS );
+	return Math.min( layers, uniforms ? uniforms - UNIFORM_RESERVE : layers );
+
+}
+
+// ---------------------------------------------------------------------------------------------
+// Byte sources for progressive loading: one HTTP response (a whole .bin, or a range request of
+// a .glb from its BIN chunk on) read as it arrives; each buffer view resolves once its bytes are in.
+
+class StreamedBuffer {
+
+	constructor( url, start, length, signal, fetchImpl ) {
+
+		this.url = url;
+		this.start = start; // byte offset of the buffer inside the resource
+		this.length = length;
+		this.signal = signal;
+		this.fetch = fetchImpl;
+		this.bytes = new Uint8Array( length );
+		this.received = 0;
+		this.waiting = [];
+		this.error = null;
+		this.started = false;
+
+	}
+
+	view( offset, length ) {
+
+		if ( ! this.started ) this._run();
+		return new Promise( ( resolve, reject ) => {
+
+			this.waiting.push( { offset, length, resolve, reject } );
+			this._settle();
+
+		} );
+
+	}
+
+	_settle() {
+
+		this.waiting = this.waiting.filter( ( w ) => {
+
+			if ( this.error ) {
+
+				w.reject( this.error );
+				return false;
+
+			}
+
+			if ( w.offset + w.length <= this.received ) {
+
+				w.resolve( this.bytes.slice( w.offset, w.offset + w.length ).buffer );
+				return false;
+
+			}
+
+			return true;
+
+		} );
+
+	}
+
+	async _run() {
+
+		this.started = true;
+		try {
+
+			const headers = this.start > 0 ? { Range: `bytes=${this.start}-` } : undefined;
+			const response = await this.fetch( this.url, { headers, signal: this.signal } );
+			if ( ! response.ok ) throw new Error( `${this.url}: HTTP ${response.status}` );
+			// A server that ignores Range answers 200 with the whole resource.
+			let skip = response.status === 206 ? 0 : this.start;
+			const reader = response.body.getReader();
+			for ( ;; ) {
+
+				const { done, value } = await reader.read();
+				if ( done ) break;
+				let chunk = value;
+				if ( skip > 0 ) {
+
+					const n = Math.min( skip, chunk.length );
+					chunk = chunk.subarray( n );
+					skip -= n;
+
+				}
+
+				const n = Math.min( chunk.length, this.length - this.received );
+				this.bytes.set( chunk.subarray( 0, n ), this.received );
+				this.received += n;
+				this._settle();
+				if ( this.received >= this.length ) {
+
+					reader.cancel().catch( () => {} );
+					break;
+
+				}
+
+			}
+
+			if ( this.received < this.length ) throw new Error( `${this.url}: the response ended after ${this.received} of ${this.length} bytes` );
+
+		} catch ( e ) {
+
+			this.error = this.signal && this.signal.aborted ? abortError( this.signal.reason ) : ruleError( CODES.GLTF_DATA_INVALID, '', e.message, e );
+
+		}
+
+		this._settle();
+
+	}
+
+}
+
+// ---------------------------------------------------------------------------------------------
+// Decoded data of one stream (a snapshot after COARSE or a LEVEL) and what is computed from it.
+
+function evaluateFrame0( mean, basis, q, V, K, F, s ) {
+
+	const p = new Float32Array( 3 * V );
+	for ( let v = 0; v < V; v ++ ) {
+
+		for ( let a = 0; a < 3; a ++ ) {
+
+			let sum = 0;
+			for ( let k = 0; k < K; k ++ ) sum += q[ v * K + k ] * basis[ k * 3 * F + a * F ];
+			p[ 3 * v + a ] = mean[ a * F ] + s * sum;
+
+		}
+
+	}
+
+	return p;
+
+}
+
+// Per codec vertex, the box of its positions over all F frames: Float32Array(6V), min xyz, max xyz.
+// Exact (f64 evaluation of spec section 2, every frame), O(3 V K F).
+export function computeVertexFrameBounds( mean, basis, q, V, K, F, s ) {
+
+	const out = new Float32Array( 6 * V );
+	const acc = new Float64Array( F );
+	// s * B as f64 rows, so the inner loop is one multiply-add.
+	const sb = new Float64Array( K * 3 * F );
+	for ( let i = 0; i < sb.length; i ++ ) sb[ i ] = s * basis[ i ];
+	for ( let v = 0; v < V; v ++ ) {
+
+		for ( let a = 0; a < 3; a ++ ) {
+
+			for ( let g = 0; g < F; g ++ ) acc[ g ] = mean[ a * F + g ];
+			for ( let k = 0; k < K; k ++ ) {
+
+				const c = q[ v * K + k ];
+				if ( c === 0 ) continue;
+				const row = k * 3 * F + a * F;
+				for ( let g = 0; g < F; g ++ ) acc[ g ] += c * sb[ row + g ];
+
+			}
+
+			let lo = Infinity, hi = - Infinity;
+			for ( let g = 0; g < F; g ++ ) {
+
+				const x = acc[ g ];
+				if ( x < lo ) lo = x;
+				if ( x > hi ) hi = x;
+
+			}
+
+			out[ 6 * v + a ] = lo;
+			out[ 6 * v + 3 + a ] = hi;
+
+		}
+
+	}
+
+	return out;
+
+}
+
+/** The clip weights of spec section 2 for codec frames first .. first + count - 1. */
+export function clipWeights( mean, basis, K, F, s, first, count ) {
+
+	const T = 3 * K + 3;
+	const w = new Float32Array( count * T );
+	for ( let j = 0; j < count; j ++ ) {
+
+		const g = first + j;
+		for ( let k = 0; k < K; k ++ ) {
+
+			for ( let a = 0; a < 3; a ++ ) {
+
+				const row = k * 3 * F + a * F;
+				w[ j * T + 3 * k + a ] = s * ( basis[ row + g ] - basis[ row ] );
+
+			}
+
+		}
+
+		for ( let a = 0; a < 3; a ++ ) w[ j * T + 3 * K + a ] = mean[ a * F + g ] - mean[ a * F ];
+
+	}
+
+	return w;
+
+}
+
+// Area-weighted vertex normals of a triangle list over positions p (3 per vertex), into n.
+function accumulateNormals( p, tri, n ) {
+
+	n.fill( 0 );
+	for ( let t = 0; t < tri.length; t += 3 ) {
+
+		const a = 3 * tri[ t ], b = 3 * tri[ t + 1 ], c = 3 * tri[ t + 2 ];
+		const ux = p[ b ] - p[ a ], uy = p[ b + 1 ] - p[ a + 1 ], uz = p[ b + 2 ] - p[ a + 2 ];
+		const vx = p[ c ] - p[ a ], vy = p[ c + 1 ] - p[ a + 1 ], vz = p[ c + 2 ] - p[ a + 2 ];
+		const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+		n[ a ] += nx; n[ a + 1 ] += ny; n[ a + 2 ] += nz;
+		n[ b ] += nx; n[ b + 1 ] += ny; n[ b + 2 ] += nz;
+		n[ c ] += nx; n[ c + 1 ] += ny; n[ c + 2 ] += nz;
+
+	}
+
+	for ( let i = 0; i < n.length; i += 3 ) {
+
+		const l = Math.hypot( n[ i ], n[ i + 1 ], n[ i + 2 ] );
+		if ( l > 0 ) {
+
+			n[ i ] /= l; n[ i + 1 ] /= l; n[ i + 2 ] /= l;
+
+		}
+
+	}
+
+}
+
+/**
+ * Normals of one frame by transport (the rule of spec section 9): each glTF vertex's own rest
+ * normal `rest` turned by the smallest rotation that takes the smooth normal of its welded codec
+ * vertex at frame 0 (`n0`) to the one at this frame (`n1`). Hard edges and authored normals are
+ * kept; a rigid motion is followed exactly.
+ */
+export function transportNormals( rest, map, n0, n1, out ) {
+
+	for ( let i = 0; i < map.length; i ++ ) {
+
+		const c = 3 * map[ i ];
+		const ax = n0[ c ], ay = n0[ c + 1 ], az = n0[ c + 2 ];
+		const bx = n1[ c ], by = n1[ c + 1 ], bz = n1[ c + 2 ];
+		const x = rest[ 3 * i ], y = rest[ 3 * i + 1 ], z = rest[ 3 * i + 2 ];
+		const d = ax * bx + ay * by + az * bz;
+		if ( ax === 0 && ay === 0 && az === 0 ) {
+
+			out[ 3 * i ] = x; out[ 3 * i + 1 ] = y; out[ 3 * i + 2 ] = z;
+			continue;
+
+		}
+
+		if ( d <= - 0.999 ) {
+
+			// Turned over: the rotation axis is undefined; use the smooth normal itself.
+			out[ 3 * i ] = bx; out[ 3 * i + 1 ] = by; out[ 3 * i + 2 ] = bz;
+			continue;
+
+		}
+
+		// v = a x b; R x = x d + v x x + v (v . x) / (1 + d)
+		const vx = ay * bz - az * by, vy = az * bx - ax * bz, vz = ax * by - ay * bx;
+		const f = ( vx * x + vy * y + vz * z ) / ( 1 + d );
+		out[ 3 * i ] = x * d + ( vy * z - vz * y ) + vx * f;
+		out[ 3 * i + 1 ] = y * d + ( vz * x - vx * z ) + vy * f;
+		out[ 3 * i + 2 ] = z * d + ( vx * y - vy * x ) + vz * f;
+
+	}
+
+}
+
+// ---------------------------------------------------------------------------------------------
+
+/** Per compressed mesh. */
+class MeshState {
+
+	constructor( x ) {
+
+		this.x = x;
+		this.meshes = new Set(); // three.js objects using this mesh's geometries
+		this.prims = []; // PrimitiveState
+		this.levelsRefined = 0;
+		this.final = false;
+		this.weights = null; // Promise of { mean, basis } after BASIS
+		this.abort = new AbortController();
+
+	}
+
+}
+
+/** Per primitive: the geometry and the CPU evaluation. */
+class PrimitiveState {
+
+	constructor( mesh, index ) {
+
+		this.mesh = mesh; // MeshState
+		this.index = index;
+		this.geometry = null;
+		this.path = 'morph';
+		this.map = null; // Uint32Array: glTF vertex -> codec vertex
+		this.normals = false;
+		this.restNormals = null;
+		this.lastInfluences = null;
+
+	}
+
+}
+
+export class GLTFMorphPCACompression {
+
+	/**
+	 * @param {GLTFParser} parser
+	 * @param {object} decoder MorphpackDecoder (import { MorphpackDecoder } from 'morphpack'), or null
+	 * @param {object} [options] see GLTFMorphPCACompression.d.ts
+	 */
+	constructor( parser, decoder, options = {} ) {
+
+		this.name = NAME;
+		this.parser = parser;
+		this.decoder = decoder || null;
+		this.options = Object.assign( { path: 'auto', normals: 'auto', validate: false, progressive: false }, options );
+		this.active = false;
+		this.states = new Map(); // mesh index -> MeshState
+		this.clipsByAnimation = new Map(); // animation index -> [ { state, clip } ]
+		this.decodedViews = new Set(); // buffer views only the decoded-form accessors use
+		this.streams = new Map(); // buffer index -> StreamedBuffer (progressive)
+		this._abort = new AbortController();
+		if ( this.options.signal ) {
+
+			const s = this.options.signal;
+			if ( s.aborted ) this._abort.abort( s.reason );
+			else s.addEventListener( 'abort', () => this._abort.abort( s.reason ), { once: true } );
+
+		}
+
+		let resolve, reject;
+		/** Resolves when every compressed mesh has its last LEVEL (at once, without progressive). */
+		this.complete = new Promise( ( a, b ) => {
+
+			resolve = a; reject = b;
+
+		} );
+		this.complete.catch( () => {} );
+		this._complete = { resolve, reject };
+
+	}
+
+	/** Stops progressive loading (pending refinements reject with code ABORTED). */
+	dispose() {
+
+		this._abort.abort( new Error( 'GLTFMorphPCACompression.dispose()' ) );
+
+	}
+
+	get _signal() {
+
+		return this._abort.signal;
+
+	}
+
+	// -----------------------------------------------------------------------------------------
+	// Hooks
+
+	async beforeRoot() {
+
+		const parser = this.parser;
+		const json = parser.json;
+		const meshes = json.meshes || [];
+		const indices = [];
+		meshes.forEach( ( m, i ) => {
+
+			if ( m && m.extensions && m.extensions[ NAME ] !== undefined ) indices.push( i );
+
+		} );
+		const validate = this.options.validate;
+		if ( indices.length === 0 ) {
+
+			this._complete.resolve();
+			return;
+
+		}
+
+		const required = ( json.extensionsRequired || [] ).includes( NAME );
+		const decoder = this.decoder;
+		if ( ! decoder || decoder.supported === false ) {
+
+			if ( required ) {
+
+				throw ruleError( CODES.DECODER_MISSING, '/extensionsRequired', 'the file requires the extension; give GLTFMorphPCACompression a decoder (MorphpackDecoder from \'morphpack\')' );
+
+			}
+
+			// Optional: the fallback accessors are loaded as plain glTF.
+			this._complete.resolve();
+			return;
+
+		}
+
+		await decoder.ready;
+
+		const exts = indices.map( ( i ) => R.parseExtension( json, i ) );
+		if ( validate ) R.checkDeclared( json, exts );
+		const bufferLength = ( b ) => this._bufferLength( b );
+		if ( validate ) R.checkCoreData( json, bufferLength );
+		for ( const x of exts ) R.checkSections( json, x, bufferLength );
+		R.checkShared( json, exts );
+		// R18 before the per-clip rules: a clip listed twice is reported as such, not as the
+		// sampler problems that follow from it.
+		R.checkDuplicateClips( exts );
+		for ( const x of exts ) {
+
+			R.checkPrimitives( json, x );
+			R.checkClips( json, x );
+
+		}
+
+		for ( const x of exts ) {
+
+			R.checkChannelsAndWeights( json, x );
+			if ( validate ) R.checkFallbackDeclared( json, x );
+
+		}
+
+		this.active = true;
+		for ( const x of exts ) {
+
+			const st = new MeshState( x );
+			this.states.set( x.mesh, st );
+			for ( const clip of x.clips ) {
+
+				if ( ! this.clipsByAnimation.has( clip.animation ) ) this.clipsByAnimation.set( clip.animation, [] );
+				this.clipsByAnimation.get( clip.animation ).push( { state: st, clip } );
+
+			}
+
+		}
+
+		// Views that only decoded-form accessors use: their fallback bytes are never read.
+		if ( ! validate ) {
+
+			const decoded = new Set();
+			for ( const x of exts ) for ( const a of R.decodedAccessors( json, x ) ) decoded.add( a );
+			const other = new Set();
+			( json.accessors || [] ).forEach( ( acc, i ) => {
+
+				if ( acc.bufferView === undefined ) return;
+				( decoded.has( i ) ? this.decodedViews : other ).add( acc.bufferView );
+				if ( acc.sparse ) {
+
+					other.add( acc.sparse.indices.bufferView );
+					other.add( acc.sparse.values.bufferView );
+
+				}
+
+			} );
+			( json.images || [] ).forEach( ( im ) => other.add( im.bufferView ) );
+			for ( const v of other ) this.decodedViews.delete( v );
+
+		}
+
+		if ( this.options.progressive ) this._setUpStreams( exts );
+
+		// Decode every stream from now on (in parallel with three's other loads).
+		for ( const st of this.states.values() ) this._startDecode( st );
+		const finals = [ ...this.states.values() ].map( ( st ) => st.finalPromise );
+		Promise.all( finals ).then( () => this._complete.resolve(), ( e ) => this._complete.reject( e ) );
+
+	}
+
+	loadBufferView( index ) {
+
+		if ( ! this.active ) return null;
+		const bv = this.parser.json.bufferViews[ index ];
+		const stream = this.streams.get( bv.buffer );
+		if ( this.decodedViews.has( index ) ) return Promise.resolve( new ArrayBuffer( bv.byteLength ) );
+		if ( stream ) return stream.view( bv.byteOffset || 0, bv.byteLength );
+		return null;
+
+	}
+
+	loadMesh( meshIndex ) {
+
+		const st = this.active ? this.states.get( meshIndex ) : undefined;
+		if ( ! st ) return null;
+		return Promise.all( [ this.parser.loadMesh( meshIndex ), st.coarsePromise ] ).then( ( [ object ] ) => {
+
+			this._attach( st, object );
+			return object;
+
+		} );
+
+	}
+
+	loadAnimation( animationIndex ) {
+
+		const clips = this.active ? this.clipsByAnimation.get( animationIndex ) : undefined;
+		if ( ! clips ) return null;
+		const parser = this.parser;
+		return Promise.all( clips.map( async ( { state, clip } ) => {
+
+			const [ basis, attribute ] = await Promise.all( [ state.basisPromise, parser.getDependency( 'accessor', clip.output ) ] );
+			const x = state.x;
+			const w = clipWeights( basis.mean, basis.basis, x.K, x.F, basis.step, clip.firstFrame, clip.frameCount );
+			const array = attribute.array;
+			if ( this.options.validate && this.parser.json.accessors[ clip.output ].bufferView !== undefined ) {
+
+				let magnitude = 0;
+				for ( let i = 0; i < w.length; i ++ ) magnitude = Math.max( magnitude, Math.abs( w[ i ] ) );
+				for ( let i = 0; i < w.length; i ++ ) {
+
+					if ( ! ( Math.abs( array[ i ] - w[ i ] ) <= R.tolerance( magnitude ) ) ) {
+
+						const T = 3 * x.K + 3;
+						R.failFallback( clip.output, `clip output accessors[${clip.output}]: frame ${Math.floor( i / T )} weight ${i % T} is ${array[ i ]}, the decoded form is ${w[ i ]}` );
+
+					}
+
+				}
+
+			}
+
+			array.set( w );
+
+		} ) ).then( () => parser.loadAnimation( animationIndex ) );
+
+	}
+
+	async afterRoot( result ) {
+
+		if ( ! this.active ) return;
+		// A mesh no node uses was still decoded: its errors reject the load too.
+		await Promise.all( [ ...this.states.values() ].map( ( st ) => st.coarsePromise ) );
+		// Clones GLTFLoader made for nodes sharing a mesh share its geometry: register them too.
+		for ( const scene of result.scenes ) {
+
+			scene.traverse( ( o ) => {
+
+				const ps = o.geometry ? geometryStates.get( o.geometry ) : undefined;
+				if ( ! ps ) return;
+				ps.mesh.meshes.add( o );
+				this._hookObject( ps, o );
+
+			} );
+
+		}
+
+	}
+
+	// -----------------------------------------------------------------------------------------
+	// Decoding
+
+	_bufferLength( b ) {
+
+		const def = ( this.parser.json.buffers || [] )[ b ];
+		if ( def && def.uri === undefined && b === 0 ) {
+
+			const glb = this.parser.extensions && this.parser.extensions.KHR_binary_glTF;
+			if ( glb && glb.body ) return glb.body.byteLength;
+
+		}
+
+		return undefined;
+
+	}
+
+	_setUpStreams( exts ) {
+
+		const json = this.parser.json;
+		const opt = this.options.progressive;
+		const fetchImpl = ( typeof opt === 'object' && opt.fetch ) || globalThis.fetch.bind( globalThis );
+		const buffers = new Set();
+		for ( const x of exts ) for ( const v of x.views ) buffers.add( json.bufferViews[ v ].buffer );
+		for ( const b of buffers ) {
+
+			const def = json.buffers[ b ];
+			let url, start = 0;
+			if ( def.uri !== undefined ) {
+
+				if ( def.uri.startsWith( 'data:' ) ) continue; // already in memory
+				const path = this.parser.options.path || '';
+				const base = ( typeof opt === 'object' && opt.url ) || globalThis.location?.href;
+				try {
+
+					url = new URL( def.uri, base ? new URL( path, base ) : new URL( path ) ).href;
+
+				} catch ( e ) {
+
+					url = path + def.uri;
+
+				}
+
+			} else {
+
+				// The GLB's BIN chunk: its bytes start after the 12-byte header, the JSON chunk
+				// (8 + its length, the JSON text with its padding) and the BIN chunk's 8 bytes.
+				const glb = this.parser.extensions.KHR_binary_glTF;
+				if ( typeof opt !== 'object' || ! opt.url || ! glb ) continue;
+				url = opt.url;
+				const jsonLength = new TextEncoder().encode( glb.content ).length;
+				start = 12 + 8 + jsonLength + 8;
+
+			}
+
+			this.streams.set( b, new StreamedBuffer( url, start, def.byteLength, this._signal, fetchImpl ) );
+
+		}
+
+	}
+
+	async _sectionBytes( st, i ) {
+
+		const v = st.x.views[ i ];
+		const bv = this.parser.json.bufferViews[ v ];
+		const buffer = await this.parser.getDependency( 'bufferView', v );
+		if ( this._signal.aborted ) throw abortError( this._signal.reason );
+		if ( buffer.byteLength !== bv.byteLength ) {
+
+			throw ruleError( CODES.SECTION_VIEW_INVALID, `${st.x.ptr}/sections/${st.x.viewNames[ i ]}`, `bufferViews[${v}] has ${buffer.byteLength} of its ${bv.byteLength} bytes` );
+
+		}
+
+		return new Uint8Array( buffer );
+
+	}
+
+	_startDecode( st ) {
+
+		let coarse, basis, final;
+		st.coarsePromise = new Promise( ( a, b ) => coarse = { a, b } );
+		st.basisPromise = new Promise( ( a, b ) => basis = { a, b } );
+		st.finalPromise = new Promise( ( a, b ) => final = { a, b } );
+		for ( const p of [ st.coarsePromise, st.basisPromise, st.finalPromise ] ) p.catch( () => {} );
+		this._decode( st, coarse, basis ).then( final.a, ( e ) => {
+
+			coarse.b( e );
+			basis.b( e );
+			final.b( e );
+
+		} );
+
+	}
+
+	async _decode( st, coarse, basisReady ) {
+
+		const parser = this.parser;
+		const json = parser.json;
+		const x = st.x;
+		const decoder = this.decoder;
+		const conn = x.sections.connectivity !== undefined;
+		const arrayOf = ( a ) => a >= 0 ? parser.getDependency( 'accessor', a ).then( ( attr ) => attr.array ) : null;
+		const [ mapArrays, indexArrays ] = await Promise.all( [
+			Promise.all( x.prims.map( ( p ) => arrayOf( p.vertexMap ) ) ),
+			conn ? [] : Promise.all( x.prims.map( ( p ) => arrayOf( p.indices ) ) ),
+		] );
+		const { maps, triangles } = R.buildTriangleList( x, mapArrays, indexArrays );
+		st.maps = maps;
+
+		const header = await this._sectionBytes( st, 0 );
+		const streamError = ( i, e ) => {
+
+			if ( e && e.code === CODES.ABORTED ) return e;
+			if ( e instanceof R.MorphPCARuleError ) return e;
+			const v = x.views[ i ];
+			return ruleError( CODES.STREAM_INVALID, `${x.ptr}/sections/${x.viewNames[ i ]}`, `${x.viewNames[ i ]} section (bufferViews[${v}]): ${e && e.message}`, e );
+
+		};
+
+		let info;
+		try {
+
+			info = decoder.readHeader( header );
+
+		} catch ( e ) {
+
+			throw streamError( 0, e );
+
+		}
+
+		R.checkHeader( json, x, info, triangles ? triangles.length / 3 : 0 );
+		let stream;
+		try {
+
+			stream = decoder.createStream( header, triangles );
+
+		} catch ( e ) {
+
+			throw streamError( 0, e );
+
+		}
+
+		st.info = info;
+		const progressive = this.streams.size > 0;
+		const coarseIndex = x.views.length - x.n - 1;
+		try {
+
+			// Without progressive, every view is in memory: add them all before the first query
+			// (the decoder then never computes the predictions of unrefined levels).
+			const last = progressive ? coarseIndex : x.views.length - 1;
+			const bytes = await Promise.all( x.views.slice( 1, last + 1 ).map( ( v, j ) => this._sectionBytes( st, j + 1 ) ) );
+			for ( let i = 1; i <= last; i ++ ) {
+
+				try {
+
+					stream.addSection( bytes[ i - 1 ] );
+
+				} catch ( e ) {
+
+					throw streamError( i, e );
+
+				}
+
+				if ( conn && i === 1 ) {
+
+					st.triangles = stream.getIndices();
+					if ( st.triangles.length !== 3 * info.triangleCount ) throw streamError( 1, new Error( `the decoder gives ${st.triangles.length / 3} triangles, the HEADER's T is ${info.triangleCount}` ) );
+
+				}
+
+				if ( x.viewNames[ i ] === 'basis' ) {
+
+					const b = stream.getBasis();
+					st.basis = { mean: b.mean, basis: b.basis, step: info.coefficientStep };
+					basisReady.a( st.basis );
+
+				}
+
+			}
+
+			if ( ! conn ) st.triangles = triangles;
+			st.levelsRefined = progressive ? 0 : x.n;
+			this._snapshot( st, stream );
+			if ( this.options.validate ) this._pendingValidate = true;
+			coarse.a();
+			if ( ! progressive ) {
+
+				st.final = true;
+				return;
+
+			}
+
+			await st.coarsePromise;
+			for ( let i = coarseIndex + 1; i < x.views.length; i ++ ) {
+
+				const b = await this._sectionBytes( st, i );
+				if ( this._signal.aborted || st.abort.signal.aborted ) throw abortError( this._signal.reason || st.abort.signal.reason );
+				try {
+
+					stream.addSection( b );
+
+				} catch ( e ) {
+
+					throw streamError( i, e );
+
+				}
+
+				st.levelsRefined = i - coarseIndex;
+				this._snapshot( st, stream );
+				st.final = st.levelsRefined === x.n;
+				this._refined( st );
+
+			}
+
+		} finally {
+
+			stream.dispose();
+
+		}
+
+	}
+
+	// Coefficients of the stream's current state -> per primitive data (frame 0 positions, bounds).
+	_snapshot( st, stream ) {
+
+		const x = st.x;
+		const { mean, basis, step } = st.basis;
+		const q = stream.getQuantized();
+		st.q = new Float32Array( q ); // |q| < 2^24 (A.9): exact in f32
+		st.p0 = evaluateFrame0( mean, basis, q, x.V, x.K, x.F, step );
+		st.vertexBounds = computeVertexFrameBounds( mean, basis, q, x.V, x.K, x.F, step );
+		st.codecPositions = null;
+		st.codecInfluences = null;
+		st.restSmooth = null;
+		st.smooth = null;
+		if ( st.prims.length ) for ( const ps of st.prims ) this._fill( ps );
+
+	}
+
+	// -----------------------------------------------------------------------------------------
+	// Geometry
+
+	_attach( st, object ) {
+
+		const meshes = object.isMesh ? [ object ] : object.children.filter( ( c ) => c.isMesh );
+		const json = this.parser.json;
+		const limit = this.options.maxMorphTargets ?? morphTargetLimit( this.options.renderer ) ?? WEBGL2_MIN_ARRAY_TEXTURE_LAYERS;
+		const T = 3 * st.x.K + 3;
+		meshes.forEach( ( mesh, p ) => {
+
+			const ps = new PrimitiveState( st, p );
+			ps.geometry = mesh.geometry;
+			ps.map = st.maps[ p ];
+			const primDef = json.meshes[ st.x.mesh ].primitives[ p ];
+			const hasNormal = mesh.geometry.attributes.normal !== undefined;
+			const normals = this.options.normals;
+			ps.normals = hasNormal && normals !== 'static';
+			const path = this.options.path;
+			if ( path === 'morph' || path === 'cpu' ) ps.path = path;
+			else ps.path = T <= limit && ! ps.normals ? 'morph' : 'cpu';
+			if ( this.options.validate ) this._validateData( st, ps, primDef, mesh.geometry );
+			if ( ps.normals ) ps.restNormals = new Float32Array( mesh.geometry.attributes.normal.array );
+			if ( ps.path === 'cpu' ) mesh.geometry.morphAttributes = {};
+			geometryStates.set( mesh.geometry, ps );
+			st.prims.push( ps );
+			st.meshes.add( mesh );
+			this._fill( ps );
+			this._hookObject( ps, mesh );
+			mesh.geometry.addEventListener( 'dispose', ps.onDispose = ( e ) => {
+
+				if ( e.target === ps.geometry && ! ps.swapping ) st.abort.abort( new Error( 'the geometry was disposed' ) );
+
+			} );
+
+		} );
+
+	}
+
+	_hookObject( ps, object ) {
+
+		if ( ps.path !== 'cpu' || object.onBeforeRender.__morphpack ) return;
+		const previous = object.onBeforeRender;
+		const hook = function ( renderer, scene, camera, geometry, material, group ) {
+
+			const state = geometryStates.get( this.geometry );
+			if ( state ) updatePrimitive( state, this );
+			return previous.call( this, renderer, scene, camera, geometry, material, group );
+
+		};
+		hook.__morphpack = true;
+		object.onBeforeRender = hook;
+
+	}
+
+	// Writes the decoded form (or, on the CPU path, the frame-0 positions) into the geometry.
+	_fill( ps ) {
+
+		const st = ps.mesh;
+		const x = st.x;
+		const K = x.K, T = 3 * K + 3;
+		const g = ps.geometry;
+		const map = ps.map;
+		const N = map.length;
+		const q = st.q;
+		if ( x.sections.connectivity !== undefined && g.index ) {
+
+			const index = g.index;
+			if ( index.array.length === st.triangles.length && index.version === 0 ) {
+
+				index.array.set( st.triangles );
+				index.needsUpdate = true;
+
+			}
+
+		}
+
+		const pos = g.attributes.position;
+		for ( let i = 0; i < N; i ++ ) {
+
+			const c = 3 * map[ i ];
+			pos.array[ 3 * i ] = st.p0[ c ];
+			pos.array[ 3 * i + 1 ] = st.p0[ c + 1 ];
+			pos.array[ 3 * i + 2 ] = st.p0[ c + 2 ];
+
+		}
+
+		pos.needsUpdate = true;
+		if ( ps.path === 'morph' ) {
+
+			const targets = g.morphAttributes.position;
+			for ( let t = 0; t < T; t ++ ) {
+
+				const arr = targets[ t ].array;
+				const k = Math.floor( t / 3 ), axis = t % 3;
+				for ( let i = 0; i < N; i ++ ) {
+
+					const v = k < K ? q[ map[ i ] * K + k ] : 1;
+					arr[ 3 * i ] = axis === 0 ? v : 0;
+					arr[ 3 * i + 1 ] = axis === 1 ? v : 0;
+					arr[ 3 * i + 2 ] = axis === 2 ? v : 0;
+
+				}
+
+				targets[ t ].needsUpdate = true;
+
+			}
+
+		} else {
+
+			ps.lastInfluences = null;
+
+		}
+
+		this._bounds( ps );
+		if ( ps.path === 'morph' && ps.filledOnce ) this._swapGeometry( ps );
+		ps.filledOnce = true;
+
+	}
+
+	_bounds( ps ) {
+
+		const st = ps.mesh;
+		const vb = st.vertexBounds;
+		const box = new Box3();
+		for ( let i = 0; i < ps.map.length; i ++ ) {
+
+			const c = 6 * ps.map[ i ];
+			box.expandByPoint( new Vector3( vb[ c ], vb[ c + 1 ], vb[ c + 2 ] ) );
+			box.expandByPoint( new Vector3( vb[ c + 3 ], vb[ c + 4 ], vb[ c + 5 ] ) );
+
+		}
+
+		const sphere = new Sphere();
+		box.getCenter( sphere.center );
+		let r2 = 0;
+		const ctr = sphere.center;
+		for ( let i = 0; i < ps.map.length; i ++ ) {
+
+			const c = 6 * ps.map[ i ];
+			// The farthest corner of the vertex's box from the centre.
+			const dx = Math.max( Math.abs( vb[ c ] - ctr.x ), Math.abs( vb[ c + 3 ] - ctr.x ) );
+			const dy = Math.max( Math.abs( vb[ c + 1 ] - ctr.y ), Math.abs( vb[ c + 4 ] - ctr.y ) );
+			const dz = Math.max( Math.abs( vb[ c + 2 ] - ctr.z ), Math.abs( vb[ c + 5 ] - ctr.z ) );
+			r2 = Math.max( r2, dx * dx + dy * dy + dz * dz );
+
+		}
+
+		sphere.radius = Math.sqrt( r2 ) * ( 1 + 1e-6 );
+		ps.geometry.boundingBox = box;
+		ps.geometry.boundingSphere = sphere;
+
+	}
+
+	// three.js builds a geometry's morph texture once: a refined geometry is a new one.
+	_swapGeometry( ps ) {
+
+		const old = ps.geometry;
+		const g = new BufferGeometry();
+		g.name = old.name;
+		g.index = old.index;
+		for ( const name in old.attributes ) g.setAttribute( name, old.attributes[ name ] );
+		for ( const name in old.morphAttributes ) g.morphAttributes[ name ] = old.morphAttributes[ name ].slice();
+		g.morphTargetsRelative = old.morphTargetsRelative;
+		for ( const group of old.groups ) g.addGroup( group.start, group.count, group.materialIndex );
+		g.drawRange = { ...old.drawRange };
+		g.userData = old.userData;
+		g.boundingBox = old.boundingBox;
+		g.boundingSphere = old.boundingSphere;
+		ps.geometry = g;
+		geometryStates.set( g, ps );
+		g.addEventListener( 'dispose', ps.onDispose );
+		for ( const o of ps.mesh.meshes ) if ( o.geometry === old ) o.geometry = g;
+		ps.swapping = true;
+		old.removeEventListener( 'dispose', ps.onDispose );
+		old.dispose();
+		ps.swapping = false;
+
+	}
+
+	_refined( st ) {
+
+		const event = { type: 'refine', levelsRefined: st.levelsRefined, levelCount: st.x.n, final: st.final, meshIndex: st.x.mesh };
+		for ( const o of st.meshes ) o.dispatchEvent( { ...event, target: undefined } );
+		if ( this.options.onRefine ) this.options.onRefine( { ...event, objects: [ ...st.meshes ] } );
+
+	}
+
+	// R22 and R23 on the data three.js loaded from the file (validate mode), before it is replaced.
+	_validateData( st, ps, primDef, geometry ) {
+
+		const json = this.parser.json;
+		const x = st.x;
+		const K = x.K;
+		const map = ps.map;
+		const N = map.length;
+		const lo = [ Infinity, Infinity, Infinity ], hi = [ - Infinity, - Infinity, - Infinity ];
+		for ( let i = 0; i < N; i ++ ) for ( let a = 0; a < 3; a ++ ) {
+
+			const v = baseValue( st, map[ i ], a );
+			lo[ a ] = Math.min( lo[ a ], v ); hi[ a ] = Math.max( hi[ a ], v );
+
+		}
+
+		const magnitude = Math.max( ...lo.map( Math.abs ), ...hi.map( Math.abs ) );
+		const posIndex = primDef.attributes.POSITION;
+		if ( N ) R.checkMinMax( json, posIndex, `base POSITION accessors[${posIndex}]`, lo, hi, false, magnitude );
+		const targets = primDef.targets;
+		for ( let t = 0; t < targets.length; t ++ ) {
+
+			const k = Math.floor( t / 3 ), axis = t % 3;
+			const tlo = [ 0, 0, 0 ], thi = [ 0, 0, 0 ];
+			if ( N ) {
+
+				let a = Infinity, b = - Infinity;
+				for ( let i = 0; i < N; i ++ ) {
+
+					const v = k < K ? st.q[ map[ i ] * K + k ] : 1;
+					a = Math.min( a, v ); b = Math.max( b, v );
+
+				}
+
+				tlo[ axis ] = a; thi[ axis ] = b;
+				R.checkMinMax( json, targets[ t ].POSITION, `target ${t} POSITION accessors[${targets[ t ].POSITION}]`, tlo, thi, true, 0 );
+
+			}
+
+		}
+
+		// R23: fallback data, where the file has it.
+		if ( json.accessors[ posIndex ].bufferView !== undefined ) {
+
+			const arr = geometry.attributes.position.array;
+			for ( let i = 0; i < N; i ++ ) for ( let a = 0; a < 3; a ++ ) {
+
+				const want = baseValue( st, map[ i ], a );
+				if ( ! ( Math.abs( arr[ 3 * i + a ] - want ) <= R.tolerance( magnitude ) ) ) {
+
+					R.failFallback( posIndex, `base POSITION accessors[${posIndex}]: vertex ${i} axis ${a} is ${arr[ 3 * i + a ]}, the decoded form is ${want}` );
+
+				}
+
+			}
+
+		}
+
+		const morph = geometry.morphAttributes.position || [];
+		for ( let t = 0; t < targets.length; t ++ ) {
+
+			const ai = targets[ t ].POSITION;
+			if ( json.accessors[ ai ].bufferView === undefined || ! morph[ t ] ) continue;
+			const arr = morph[ t ].array;
+			const k = Math.floor( t / 3 ), axis = t % 3;
+			for ( let i = 0; i < N; i ++ ) for ( let a = 0; a < 3; a ++ ) {
+
+				const want = a !== axis ? 0 : k < K ? st.q[ map[ i ] * K + k ] : 1;
+				if ( Math.fround( arr[ 3 * i + a ] ) !== Math.fround( want ) ) {
+
+					R.failFallback( ai, `target ${t} POSITION accessors[${ai}]: vertex ${i} axis ${a} is ${arr[ 3 * i + a ]}, the decoded form is ${want}` );
+
+				}
+
+			}
+
+		}
+
+	}
+
+	/**
+	 * Evaluates the CPU-path meshes under `root` for their current morphTargetInfluences (the
+	 * renderer does this itself before drawing; call it to read positions without rendering,
+	 * e.g. after mixer.update() for raycasting or in Node). Returns the number of meshes updated.
+	 */
+	static update( root ) {
+
+		let n = 0;
+		root.traverse( ( o ) => {
+
+			const ps = o.geometry ? geometryStates.get( o.geometry ) : undefined;
+			if ( ps && ps.path === 'cpu' ) {
+
+				updatePrimitive( ps, o );
+				n ++;
+
+			}
+
+		} );
+		return n;
+
+	}
+
+	/** The plugin's state of a mesh: { path, levelsRefined, levelCount, basisCount, normals } or null. */
+	static getInfo( object ) {
+
+		const ps = object && object.geometry ? geometryStates.get( object.geometry ) : undefined;
+		if ( ! ps ) return null;
+		const st = ps.mesh;
+		return { path: ps.path, normals: ps.normals ? 'transport' : 'static', levelsRefined: st.levelsRefined, levelCount: st.x.n,
+			basisCount: st.x.K, vertexCount: st.x.V, frameCount: st.x.F, final: st.final, meshIndex: st.x.mesh };
+
+	}
+
+}
+
+function baseValue( st, c, a ) {
+
+	const x = st.x;
+	const { mean, basis, step } = st.basis;
+	let p = 0;
+	for ( let k = 0; k < x.K; k ++ ) p += st.q[ c * x.K + k ] * step * basis[ k * 3 * x.F + a * x.F ];
+	return mean[ a * x.F ] + p;
+
+}
+
+// The CPU path: positions (and normals) of the object's morphTargetInfluences.
+function updatePrimitive( ps, object ) {
+
+	const w = object.morphTargetInfluences;
+	const st = ps.mesh;
+	const x = st.x;
+	const K = x.K, V = x.V, T = 3 * K + 3;
+	if ( ! w || w.length < T ) return;
+	if ( ps.lastInfluences && ps.lastObject === object ) {
+
+		let same = true;
+		for ( let t = 0; t < T && same; t ++ ) same = ps.lastInfluences[ t ] === w[ t ];
+		if ( same ) return;
+
+	}
+
+	// Codec positions, shared by the primitives of one mesh for equal influences.
+	let cp = st.codecPositions;
+	let fresh = false;
+	if ( ! cp || ! st.codecInfluences || st.codecInfluences.some( ( v, t ) => v !== w[ t ] ) ) {
+
+		cp = st.codecPositions || ( st.codecPositions = new Float32Array( 3 * V ) );
+		st.codecInfluences = Float32Array.from( w.slice( 0, T ) );
+		const q = st.q, p0 = st.p0;
+		const wm0 = w[ 3 * K ], wm1 = w[ 3 * K + 1 ], wm2 = w[ 3 * K + 2 ];
+		const wx = new Float64Array( K ), wy = new Float64Array( K ), wz = new Float64Array( K );
+		for ( let k = 0; k < K; k ++ ) {
+
+			wx[ k ] = w[ 3 * k ]; wy[ k ] = w[ 3 * k + 1 ]; wz[ k ] = w[ 3 * k + 2 ];
+
+		}
+
+		for ( let v = 0, o = 0; v < V; v ++, o += K ) {
+
+			let sx = 0, sy = 0, sz = 0;
+			for ( let k = 0; k < K; k ++ ) {
+
+				const c = q[ o + k ];
+				sx += c * wx[ k ]; sy += c * wy[ k ]; sz += c * wz[ k ];
+
+			}
+
+			cp[ 3 * v ] = p0[ 3 * v ] + sx + wm0;
+			cp[ 3 * v + 1 ] = p0[ 3 * v + 1 ] + sy + wm1;
+			cp[ 3 * v + 2 ] = p0[ 3 * v + 2 ] + sz + wm2;
+
+		}
+
+		fresh = true;
+
+	}
+
+	const g = object.geometry;
+	const pos = g.attributes.position;
+	const map = ps.map;
+	const arr = pos.array;
+	for ( let i = 0; i < map.length; i ++ ) {
+
+		const c = 3 * map[ i ];
+		arr[ 3 * i ] = cp[ c ]; arr[ 3 * i + 1 ] = cp[ c + 1 ]; arr[ 3 * i + 2 ] = cp[ c + 2 ];
+
+	}
+
+	pos.needsUpdate = true;
+	if ( ps.normals && g.attributes.normal ) {
+
+		if ( ! st.restSmooth ) {
+
+			st.restSmooth = new Float32Array( 3 * V );
+			accumulateNormals( st.p0, st.triangles, st.restSmooth );
+
+		}
+
+		if ( fresh || ! st.smooth ) {
+
+			st.smooth = st.smooth || new Float32Array( 3 * V );
+			accumulateNormals( cp, st.triangles, st.smooth );
+
+		}
+
+		transportNormals( ps.restNormals, map, st.restSmooth, st.smooth, g.attributes.normal.array );
+		g.attributes.normal.needsUpdate = true;
+
+	}
+
+	ps.lastInfluences = Float32Array.from( w.slice( 0, T ) );
+	ps.lastObject = object;
+
+}
+
+export default GLTFMorphPCACompression;
