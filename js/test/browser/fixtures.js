@@ -221,6 +221,72 @@ function nonDegenerate(t) {
 }
 
 /**
+ * order[sourceVertex] = packed vertex, for a file whose vertices pack --required renumbered
+ * (spec A.15). Each packed vertex is matched to the source vertex nearest to it in two
+ * frames at once (the decoded positions are within the codec's error of their source), then
+ * the match is proven: it must be one to one and take every source triangle to a triangle of
+ * the packed file (as a vertex set), so a wrong match fails instead of skewing the figure.
+ */
+export function vertexCorrespondence(srcA, srcB, packA, packB) {
+  const V = srcA.positions.length / 3;
+  const sa = srcA.positions, sb = srcB.positions, pa = packA.positions, pb = packB.positions;
+  // A uniform grid over frame A's source positions.
+  let lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < V; i++) for (let c = 0; c < 3; c++) { lo[c] = Math.min(lo[c], sa[3 * i + c]); hi[c] = Math.max(hi[c], sa[3 * i + c]); }
+  const n = Math.max(1, Math.round(Math.cbrt(V / 2)));
+  const size = [0, 1, 2].map((c) => (hi[c] - lo[c]) / n || 1);
+  const cellOf = (x, c) => Math.min(n - 1, Math.max(0, Math.floor((x - lo[c]) / size[c])));
+  const cells = new Map();
+  for (let i = 0; i < V; i++) {
+    const k = (cellOf(sa[3 * i], 0) * n + cellOf(sa[3 * i + 1], 1)) * n + cellOf(sa[3 * i + 2], 2);
+    if (!cells.has(k)) cells.set(k, []);
+    cells.get(k).push(i);
+  }
+  const order = new Int32Array(V).fill(-1);
+  const taken = new Uint8Array(V);
+  for (let j = 0; j < V; j++) {
+    const cx = cellOf(pa[3 * j], 0), cy = cellOf(pa[3 * j + 1], 1), cz = cellOf(pa[3 * j + 2], 2);
+    let best = -1, bestD = Infinity;
+    for (let r = 0; r <= n; r++) {
+      // Cells of Chebyshev ring r; stop once the ring is farther than the best match.
+      const ringDist = Math.max(0, r - 1) * Math.min(...size);
+      if (best >= 0 && ringDist * ringDist > bestD) break;
+      for (let x = cx - r; x <= cx + r; x++) for (let y = cy - r; y <= cy + r; y++) for (let z = cz - r; z <= cz + r; z++) {
+        if (Math.max(Math.abs(x - cx), Math.abs(y - cy), Math.abs(z - cz)) !== r) continue;
+        if (x < 0 || y < 0 || z < 0 || x >= n || y >= n || z >= n) continue;
+        const list = cells.get((x * n + y) * n + z);
+        if (!list) continue;
+        for (const i of list) {
+          let d = 0;
+          for (let c = 0; c < 3; c++) {
+            const e = sa[3 * i + c] - pa[3 * j + c], f = sb[3 * i + c] - pb[3 * j + c];
+            d += e * e + f * f;
+          }
+          if (d < bestD) { bestD = d; best = i; }
+        }
+      }
+    }
+    if (best < 0 || taken[best]) throw new Error(`vertex correspondence: packed vertex ${j} has no free source match`);
+    taken[best] = 1;
+    order[best] = j;
+  }
+  const key = (a, b, c) => [a, b, c].sort((x, y) => x - y).join(',');
+  const packedTris = new Set();
+  const pt = packA.triangles;
+  for (let t = 0; t + 2 < pt.length; t += 3) packedTris.add(key(pt[t], pt[t + 1], pt[t + 2]));
+  const st = srcA.triangles;
+  let checked = 0;
+  for (let t = 0; t + 2 < st.length; t += 3) {
+    if (st[t] === st[t + 1] || st[t + 1] === st[t + 2] || st[t] === st[t + 2]) continue;
+    if (!packedTris.has(key(order[st[t]], order[st[t + 1]], order[st[t + 2]])))
+      throw new Error(`vertex correspondence: source triangle ${t / 3} is not a triangle of the packed file`);
+    checked++;
+  }
+  if (checked !== packedTris.size) throw new Error(`vertex correspondence: ${checked} source triangles, ${packedTris.size} packed`);
+  return order;
+}
+
+/**
  * The source frames of a packed frame sequence, as float32, in the packed file's glTF vertex
  * order (pack --required renumbers the vertices in the stream's order, spec A.15; the
  * correspondence is read from the triangles, which keep their order, as `morphpack eval`
@@ -240,38 +306,20 @@ export async function sourceFrames(spec) {
         const [a, b] = p.frames.split(':').map(Number);
         files = files.slice(a, b);
       }
-      // The packed file's triangles (glTF order): unpack frame 0 as OBJ.
+      // The packed file's frames (glTF vertex order) from `morphpack unpack -o DIR/`.
       const tmpDir = `${p.file}.frames-tmp-${process.pid}/`;
       fs.rmSync(tmpDir, { recursive: true, force: true });
       await run(BIN, ['unpack', p.file, '-o', tmpDir]);
       const unpackedFiles = objFiles(tmpDir);
-      const packedTris = parseObj(fs.readFileSync(unpackedFiles[0], 'utf8')).triangles;
-      const nPacked = parseObj(fs.readFileSync(unpackedFiles[0], 'utf8')).positions.length / 3;
+      const u0 = parseObj(fs.readFileSync(unpackedFiles[0], 'utf8'));
+      const um = parseObj(fs.readFileSync(unpackedFiles[unpackedFiles.length >> 1], 'utf8'));
       fs.rmSync(tmpDir, { recursive: true, force: true });
       const first = parseObj(fs.readFileSync(files[0], 'utf8'));
+      const mid = parseObj(fs.readFileSync(files[files.length >> 1], 'utf8'));
       const V = first.positions.length / 3;
-      if (V !== nPacked) throw new Error(`${src}: ${V} vertices, the packed file ${nPacked}`);
-      const srcTris = nonDegenerate(first.triangles);
-      // order[sourceVertex] = packed vertex
-      const order = new Int32Array(V).fill(-1);
-      if (srcTris.length === packedTris.length) {
-        for (let i = 0; i < srcTris.length; i++) {
-          const s = srcTris[i];
-          const d = packedTris[i];
-          if (order[s] !== -1 && order[s] !== d) throw new Error('vertex correspondence through the triangles is not one to one');
-          order[s] = d;
-        }
-      } else if (first.triangles.length === packedTris.length) {
-        for (let i = 0; i < V; i++) order[i] = i;
-      } else throw new Error(`${src}: ${srcTris.length / 3} triangles, the packed file ${packedTris.length / 3}`);
-      // Vertices in no triangle keep their place when it is free.
-      const used = new Uint8Array(V);
-      for (let i = 0; i < V; i++) if (order[i] >= 0) used[order[i]] = 1;
-      for (let i = 0; i < V; i++) if (order[i] < 0) {
-        if (used[i]) throw new Error(`vertex ${i} is in no triangle and its place is taken`);
-        order[i] = i;
-        used[i] = 1;
-      }
+      if (V !== u0.positions.length / 3) throw new Error(`${src}: ${V} vertices, the packed file ${u0.positions.length / 3}`);
+      if (unpackedFiles.length !== files.length) throw new Error(`${src}: ${files.length} frames, the packed file ${unpackedFiles.length}`);
+      const order = vertexCorrespondence(first, mid, u0, um);
       const data = new Float32Array(files.length * V * 3);
       files.forEach((f, fi) => {
         const o = parseObj(fs.readFileSync(f, 'utf8'));
