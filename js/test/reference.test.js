@@ -12,6 +12,7 @@ import { fileURLToPath } from 'node:url';
 import {
   MorphpackError, crc32, readHeader, createDecoder, parseContainer, decodeContainer, internals,
 } from '../reference/morphpack_reference.js';
+import { parseGltf, decodeGltfStreams, decodedFormMismatches } from '../reference/gltf.js';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const VECTORS = join(ROOT, 'conformance', 'vectors');
@@ -262,149 +263,7 @@ for (const file of vectorFiles) {
 // case is rejected.
 
 function loadGltf(path) {
-  const u8 = new Uint8Array(readFileSync(path));
-  let json, bin = null;
-  if (u8.length >= 12 && u8[0] === 0x67 && u8[1] === 0x6c && u8[2] === 0x54 && u8[3] === 0x46) {
-    const dv = new DataView(u8.buffer, u8.byteOffset);
-    let o = 12;
-    while (o + 8 <= u8.length) {
-      const len = dv.getUint32(o, true), type = dv.getUint32(o + 4, true);
-      const chunk = u8.subarray(o + 8, o + 8 + len);
-      if (type === 0x4e4f534a) json = JSON.parse(new TextDecoder().decode(chunk));
-      else if (type === 0x004e4942) bin = chunk;
-      o += 8 + len;
-    }
-  } else json = JSON.parse(new TextDecoder().decode(u8));
-  const buffers = (json.buffers || []).map((b, i) => {
-    if (b.uri === undefined) return i === 0 ? bin : null;
-    const m = /^data:[^;,]*;base64,(.*)$/.exec(b.uri);
-    if (m) return new Uint8Array(Buffer.from(m[1], 'base64'));
-    return new Uint8Array(readFileSync(join(dirname(path), decodeURIComponent(b.uri))));
-  });
-  const view = (i) => {
-    const bv = json.bufferViews[i];
-    return buffers[bv.buffer].subarray(bv.byteOffset || 0, (bv.byteOffset || 0) + bv.byteLength);
-  };
-  const NCOMP = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4 };
-  const SIZE = { 5121: 1, 5123: 2, 5125: 4, 5126: 4 };
-  // Accessor values as numbers (null without bufferView).
-  const accessor = (i) => {
-    const acc = json.accessors[i];
-    if (acc.bufferView === undefined) return null;
-    const bv = json.bufferViews[acc.bufferView], data = view(acc.bufferView);
-    const n = NCOMP[acc.type], size = SIZE[acc.componentType], stride = bv.byteStride || n * size;
-    const dv = new DataView(data.buffer, data.byteOffset, data.byteLength);
-    const out = new Array(acc.count * n);
-    for (let e = 0; e < acc.count; e++) {
-      for (let c = 0; c < n; c++) {
-        const o = (acc.byteOffset || 0) + e * stride + c * size;
-        out[e * n + c] = acc.componentType === 5126 ? dv.getFloat32(o, true)
-          : acc.componentType === 5125 ? dv.getUint32(o, true)
-            : acc.componentType === 5123 ? dv.getUint16(o, true) : dv.getUint8(o);
-      }
-    }
-    return out;
-  };
-  return { json, view, accessor };
-}
-
-const EXT = 'EXT_morph_pca_compression';
-
-// Decodes every compressed mesh of a file; returns per mesh { mesh, ext, decoder, maps }.
-function decodeFile(g) {
-  const out = [];
-  for (const mesh of g.json.meshes || []) {
-    const ext = mesh.extensions && mesh.extensions[EXT];
-    if (!ext) continue;
-    const sec = ext.sections;
-    // spec/README.md section 4: vertex maps and the derived triangle list.
-    const maps = [];
-    let offset = 0;
-    const tris = [];
-    mesh.primitives.forEach((p, i) => {
-      const N = g.json.accessors[p.attributes.POSITION].count;
-      const e = ext.primitives[i] || {};
-      const map = e.vertexMap !== undefined ? g.accessor(e.vertexMap) : Array.from({ length: N }, (_, j) => offset + j);
-      offset += N;
-      maps.push(map);
-      if (sec.connectivity !== undefined) return;
-      const idx = p.indices !== undefined ? g.accessor(p.indices) : Array.from({ length: N }, (_, j) => j);
-      for (let t = 0; t + 2 < idx.length; t += 3) {
-        const a = map[idx[t]], b = map[idx[t + 1]], c = map[idx[t + 2]];
-        if (a !== b && b !== c && c !== a) tris.push(a, b, c);
-      }
-    });
-    const order = [sec.header];
-    if (sec.connectivity !== undefined) order.push(sec.connectivity);
-    order.push(sec.basis, sec.grouping, sec.coarse, ...sec.levels);
-    const d = createDecoder(g.view(order[0]), sec.connectivity !== undefined ? null : Uint32Array.from(tris));
-    const progressive = [];
-    for (const v of order.slice(1)) {
-      d.addSection(g.view(v));
-      if (d.sectionsDecoded > d.header.sectionCount - d.header.levelCount - 1) progressive.push(d.quantized());
-    }
-    assert.ok(d.complete);
-    out.push({ mesh, ext, d, maps, progressive });
-  }
-  return out;
-}
-
-const within = (x, y, M) => Math.abs(x - y) <= 2 ** -16 * (1 + M);
-
-// spec/README.md section 2 (decoded form) and rules R22, R23 against the decoded stream.
-function checkDecodedForm(g, { mesh, ext, d, maps }) {
-  const h = d.header, K = h.basisCount, F = h.frameCount, q = d.quantized();
-  const { mean, basis } = d.basis();
-  const frame0 = d.positions(0);
-  assert.equal(ext.vertexCount, h.vertexCount);
-  mesh.primitives.forEach((p, i) => {
-    const map = maps[i];
-    // Base POSITION: frame 0, min/max (R22) and data (R23) within section 10's tolerance.
-    const base = g.json.accessors[p.attributes.POSITION];
-    let M = 0;
-    for (const v of map) for (let a = 0; a < 3; a++) M = Math.max(M, Math.abs(frame0[3 * v + a]));
-    for (let a = 0; a < 3; a++) {
-      const vals = map.map((v) => frame0[3 * v + a]);
-      assert.ok(within(base.min[a], Math.min(...vals), M), `base min[${a}]`);
-      assert.ok(within(base.max[a], Math.max(...vals), M), `base max[${a}]`);
-    }
-    const baseData = g.accessor(p.attributes.POSITION);
-    if (baseData) map.forEach((v, e) => { for (let a = 0; a < 3; a++) assert.ok(within(baseData[3 * e + a], frame0[3 * v + a], M), `base ${e}`); });
-    // Targets: q on axis a, exactly; then the three unit mean targets.
-    assert.equal(p.targets.length, 3 * K + 3);
-    p.targets.forEach((t, ti) => {
-      const acc = g.json.accessors[t.POSITION];
-      const value = (e, a) => (ti < 3 * K ? (a === ti % 3 ? q[map[e] * K + Math.floor(ti / 3)] : 0) : a === ti - 3 * K ? 1 : 0);
-      for (let a = 0; a < 3; a++) {
-        const vals = map.map((_, e) => value(e, a));
-        assert.equal(acc.min[a], Math.min(...vals), `target ${ti} min[${a}]`);
-        assert.equal(acc.max[a], Math.max(...vals), `target ${ti} max[${a}]`);
-      }
-      const data = g.accessor(t.POSITION);
-      if (data) map.forEach((_, e) => { for (let a = 0; a < 3; a++) assert.equal(data[3 * e + a], value(e, a), `target ${ti} element ${e}`); });
-    });
-    // With sections.connectivity the indices are the decoded triangle list (section 4).
-    if (ext.sections.connectivity !== undefined) {
-      const acc = g.json.accessors[p.indices];
-      assert.equal(acc.count, 3 * h.triangleCount);
-      assert.equal(acc.bufferView, undefined);
-    }
-  });
-  // Clip weights (section 2), when the output has data.
-  for (const clip of ext.clips) {
-    const sampler = g.json.animations[clip.animation].samplers[clip.sampler];
-    const w = g.accessor(sampler.output);
-    if (!w) continue;
-    const expect = [];
-    for (let jf = 0; jf < clip.frameCount; jf++) {
-      const gf = clip.firstFrame + jf;
-      for (let k = 0; k < K; k++) for (let a = 0; a < 3; a++) expect.push(h.step * (basis[k * 3 * F + a * F + gf] - basis[k * 3 * F + a * F]));
-      for (let a = 0; a < 3; a++) expect.push(mean[a * F + gf] - mean[a * F]);
-    }
-    const M = Math.max(0, ...expect.map(Math.abs));
-    assert.equal(w.length, expect.length);
-    w.forEach((x, e) => assert.ok(within(x, expect[e], M), `clip weight ${e}: ${x} vs ${expect[e]}`));
-  }
+  return parseGltf(new Uint8Array(readFileSync(path)), (uri) => new Uint8Array(readFileSync(join(dirname(path), uri))));
 }
 
 const corpus = existsSync(join(CONFORMANCE, 'corpus.json')) ? JSON.parse(readFileSync(join(CONFORMANCE, 'corpus.json'), 'utf8')).cases : [];
@@ -417,16 +276,26 @@ for (const c of corpus) {
   if (c.valid) {
     test(`corpus ${c.file}: decodes, decoded form matches`, () => {
       const g = loadGltf(join(CONFORMANCE, c.file));
-      const meshes = decodeFile(g);
+      const meshes = decodeGltfStreams(g);
       assert.ok(meshes.length > 0, 'no compressed mesh');
-      for (const m of meshes) checkDecodedForm(g, m);
+      for (const m of meshes) {
+        assert.ok(m.decoder.complete);
+        assert.equal(m.progressive.length, m.decoder.header.levelCount + 1);
+        assert.deepEqual(decodedFormMismatches(g, m), []);
+      }
+    });
+  } else if (c.code === 'MIN_MAX_MISMATCH' || c.code === 'FALLBACK_MISMATCH') {
+    test(`corpus ${c.file}: the stream decodes, the decoded form differs (${c.rule})`, () => {
+      const g = loadGltf(join(CONFORMANCE, c.file));
+      const meshes = decodeGltfStreams(g);
+      assert.ok(meshes.some((m) => decodedFormMismatches(g, m).length > 0), 'no mismatch found');
     });
   } else if (c.code === 'STREAM_INVALID') {
     test(`corpus ${c.file}: stream rejected (${c.note})`, () => {
       const g = loadGltf(join(CONFORMANCE, c.file));
       // The note names the rule broken when it is one of Appendix A (A.x-y).
       const named = /\bA\.\d+-\d+a?\b/.exec(c.note || '');
-      assertRejects(() => decodeFile(g), named ? named[0] : null, c.file);
+      assertRejects(() => decodeGltfStreams(g), named ? named[0] : null, c.file);
     });
   }
 }
