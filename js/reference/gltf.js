@@ -149,8 +149,11 @@ export function decodedFormMismatches(g, { mesh, ext, decoder: d, maps }) {
       }
     });
     if (ext.sections.connectivity !== undefined) {
-      const acc = g.json.accessors[p.indices];
-      if (acc.count !== 3 * h.triangleCount || acc.bufferView !== undefined) bad.push(`${where} indices: count ${acc.count}, bufferView ${acc.bufferView}`);
+      // The indices are the decoded triangle list (section 4); compared when they have data
+      // (a file written after decoding), else only their count.
+      const acc = g.json.accessors[p.indices], data = g.accessor(p.indices), tris = d.fullTriangles();
+      if (acc.count !== 3 * h.triangleCount) bad.push(`${where} indices: count ${acc.count}, 3T = ${3 * h.triangleCount}`);
+      else if (data && data.some((x, e) => x !== tris[e])) bad.push(`${where} indices differ from the decoded triangle list`);
     }
   });
   for (const [ci, clip] of ext.clips.entries()) {

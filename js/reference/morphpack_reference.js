@@ -1018,13 +1018,17 @@ export function createDecoder(header, triangles = null) {
   const h = readHeader(header);
   const V = h.vertexCount, T = h.triangleCount, K = h.basisCount, n = h.levelCount;
   let fullTriangles = null;
+  // A.9-2 depends on the HEADER alone; it holds for streams with a CONNECTIVITY section too
+  // (their list is the full-resolution list of A.9.2, A.15), so it is checked first for both.
+  if (!h.hasConnectivity && triangles != null && (triangles.length % 3 !== 0 || triangles.length !== 3 * T)) {
+    fail('A.9-1', TOPOLOGY, `${triangles.length} indices for ${T} triangles`);
+  }
+  if (V > 3 * T + 3) fail('A.9-2', TOPOLOGY, `V = ${V} > 3T + 3 = ${3 * T + 3}`);
   if (h.hasConnectivity) {
     if (triangles != null) fail('A.3', ARGUMENT, 'the HEADER has a CONNECTIVITY section (flag bit 0); no triangle list may be given');
   } else {
     if (triangles == null) fail('A.9-1', ARGUMENT, 'the HEADER has no CONNECTIVITY section; a triangle list is required');
     const len = triangles.length;
-    if (len % 3 !== 0 || len !== 3 * T) fail('A.9-1', TOPOLOGY, `${len} indices for ${T} triangles`);
-    if (V > 3 * T + 3) fail('A.9-2', TOPOLOGY, `V = ${V} > 3T + 3 = ${3 * T + 3}`);
     for (let i = 0; i < len; i++) if (!(triangles[i] < V)) fail('A.9-3', TOPOLOGY, `index ${i} is ${triangles[i]}, V = ${V}`);
     fullTriangles = Uint32Array.from(triangles);
   }

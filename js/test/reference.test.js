@@ -299,3 +299,50 @@ for (const c of corpus) {
     });
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Container (A.10) and creation rules, on the first vector of each container version.
+
+const firstVector = (pred) => vectorFiles.map((f) => JSON.parse(readFileSync(join(VECTORS, f), 'utf8')))
+  .filter((j) => j.quantizedHashFnv1a64).map((j) => new Uint8Array(readFileSync(join(VECTORS, j.stream))))
+  .find((u8) => pred(parseContainer(u8)));
+
+test('container rules A.10: prefixes, trailing byte, version, counts', () => {
+  const u8 = firstVector((c) => c.version === 1);
+  assert.ok(u8, 'no version 1 container among the vectors');
+  const expect = (bytes, rule) => assertRejects(() => decodeContainer(bytes), rule, rule);
+  expect(u8.subarray(0, 3), 'A.10-1');
+  expect(u8.subarray(0, 19), 'A.10-3');
+  expect(u8.subarray(0, 22), 'A.10-6');
+  expect(u8.subarray(0, u8.length - 1), 'A.10-7');
+  const longer = new Uint8Array(u8.length + 1); longer.set(u8);
+  expect(longer, 'A.10-7');
+  const edit = (offset, value) => { const c = u8.slice(); new DataView(c.buffer).setUint32(offset, value, true); return c; };
+  expect(edit(0, 0x434b504e), 'A.10-2');
+  expect(edit(4, 3), 'A.10-4');
+  expect(edit(16, 3), 'A.10-5');
+  expect(edit(16, 37), 'A.10-5');
+  expect(edit(12, 2 ** 25 + 1), 'A.10-5');
+  expect(edit(8, parseContainer(u8).vertexCount + 1), 'A.10-8');
+  for (let L = 0; L < Math.min(u8.length, 400); L++) assertRejects(() => decodeContainer(u8.subarray(0, L)), null, `prefix ${L}`);
+});
+
+test('A.9-2 applies to a stream with a CONNECTIVITY section, at creation', () => {
+  const u8 = firstVector((c) => c.version === 2);
+  assert.ok(u8, 'no version 2 container among the vectors');
+  const header = parseContainer(u8).sections[0];
+  const h = readHeader(header);
+  const withV = (V) => { const s = header.slice(); new DataView(s.buffer).setUint32(2 + 8, V, true); return withCrc(s); };
+  createDecoder(withV(3 * h.triangleCount + 3), null);
+  assertRejects(() => createDecoder(withV(3 * h.triangleCount + 4), null), 'A.9-2', 'V = 3T + 4');
+  assertRejects(() => createDecoder(header, new Uint32Array(3 * h.triangleCount)), null, 'a triangle list with flag bit 0');
+});
+
+test('A.9 rules on the triangle list given by the carrier', () => {
+  const u8 = firstVector((c) => c.version === 1);
+  const c = parseContainer(u8);
+  assertRejects(() => createDecoder(c.sections[0], c.triangles.subarray(0, c.triangles.length - 3)), 'A.9-1', 'T - 1 triangles');
+  const bad = c.triangles.slice(); bad[7] = c.vertexCount;
+  assertRejects(() => createDecoder(c.sections[0], bad), 'A.9-3', 'index V');
+  assertRejects(() => createDecoder(c.sections[0], null), null, 'no triangle list');
+});
