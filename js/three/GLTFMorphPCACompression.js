@@ -20,7 +20,7 @@
 // hooks); parser methods used: getDependency, loadMesh, loadAnimation (the defaults, as
 // three's own GLTFMeshGpuInstancing calls parser.createNodeMesh).
 
-import { Box3, BufferGeometry, Sphere, Vector3 } from 'three';
+import { Box3, BufferAttribute, BufferGeometry, Sphere, Vector3 } from 'three';
 import * as R from './rules.js';
 
 export { RULE_CODES, MorphPCARuleError, EXTENSION_NAME } from './rules.js';
@@ -64,20 +64,25 @@ export function morphTargetLimit( renderer ) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Byte sources for progressive loading: one HTTP response (a whole .bin, or a range request of
-// a .glb from its BIN chunk on) read as it arrives; each buffer view resolves once its bytes are in.
+// Byte sources for progressive loading. A buffer (a .bin, or a .glb's BIN chunk from byte `base`
+// of the resource) is fetched with HTTP range requests, one after the other: first every byte
+// outside the LEVEL sections (indices, static attributes, times, HEADER .. COARSE), then the
+// LEVEL sections coarse to fine, read as they arrive. Each buffer view resolves once its bytes
+// are in. A server that ignores Range (status 200) gives the whole resource in one response.
 
 class StreamedBuffer {
 
-	constructor( url, start, length, signal, fetchImpl ) {
+	constructor( url, base, length, signal, fetchImpl, deferred ) {
 
 		this.url = url;
-		this.start = start; // byte offset of the buffer inside the resource
+		this.base = base;
 		this.length = length;
 		this.signal = signal;
 		this.fetch = fetchImpl;
 		this.bytes = new Uint8Array( length );
-		this.received = 0;
+		// [ start, end, filled ] in request order; filled counts bytes in from start.
+		const [ a, b ] = deferred || [ length, length ];
+		this.segments = [ [ 0, a ], [ b, length ], [ a, b ] ].filter( ( s ) => s[ 1 ] > s[ 0 ] ).map( ( s ) => ( { start: s[ 0 ], end: s[ 1 ], filled: 0 } ) );
 		this.waiting = [];
 		this.error = null;
 		this.started = false;
@@ -86,7 +91,13 @@ class StreamedBuffer {
 
 	view( offset, length ) {
 
-		if ( ! this.started ) this._run();
+		if ( ! this.started ) {
+
+			this.started = true;
+			this._run();
+
+		}
+
 		return new Promise( ( resolve, reject ) => {
 
 			this.waiting.push( { offset, length, resolve, reject } );
@@ -96,20 +107,33 @@ class StreamedBuffer {
 
 	}
 
+	_has( offset, end ) {
+
+		for ( const s of this.segments ) {
+
+			const lo = Math.max( offset, s.start ), hi = Math.min( end, s.end );
+			if ( lo < hi && s.start + s.filled < hi ) return false;
+
+		}
+
+		return true;
+
+	}
+
 	_settle() {
 
 		this.waiting = this.waiting.filter( ( w ) => {
 
-			if ( this.error ) {
+			if ( this._has( w.offset, w.offset + w.length ) ) {
 
-				w.reject( this.error );
+				w.resolve( this.bytes.slice( w.offset, w.offset + w.length ).buffer );
 				return false;
 
 			}
 
-			if ( w.offset + w.length <= this.received ) {
+			if ( this.error ) {
 
-				w.resolve( this.bytes.slice( w.offset, w.offset + w.length ).buffer );
+				w.reject( this.error );
 				return false;
 
 			}
@@ -120,17 +144,11 @@ class StreamedBuffer {
 
 	}
 
-	async _run() {
+	async _read( response, segment, skip ) {
 
-		this.started = true;
+		const reader = response.body.getReader();
 		try {
 
-			const headers = this.start > 0 ? { Range: `bytes=${this.start}-` } : undefined;
-			const response = await this.fetch( this.url, { headers, signal: this.signal } );
-			if ( ! response.ok ) throw new Error( `${this.url}: HTTP ${response.status}` );
-			// A server that ignores Range answers 200 with the whole resource.
-			let skip = response.status === 206 ? 0 : this.start;
-			const reader = response.body.getReader();
 			for ( ;; ) {
 
 				const { done, value } = await reader.read();
@@ -144,20 +162,50 @@ class StreamedBuffer {
 
 				}
 
-				const n = Math.min( chunk.length, this.length - this.received );
-				this.bytes.set( chunk.subarray( 0, n ), this.received );
-				this.received += n;
+				const room = segment.end - segment.start - segment.filled;
+				const n = Math.min( chunk.length, room );
+				this.bytes.set( chunk.subarray( 0, n ), segment.start + segment.filled );
+				segment.filled += n;
 				this._settle();
-				if ( this.received >= this.length ) {
+				if ( segment.filled >= segment.end - segment.start ) break;
 
-					reader.cancel().catch( () => {} );
+			}
+
+		} finally {
+
+			reader.cancel().catch( () => {} );
+
+		}
+
+		if ( segment.filled < segment.end - segment.start ) {
+
+			throw new Error( `${this.url}: the response ended after ${segment.filled} of ${segment.end - segment.start} bytes` );
+
+		}
+
+	}
+
+	async _run() {
+
+		try {
+
+			for ( const segment of this.segments ) {
+
+				const from = this.base + segment.start, to = this.base + segment.end - 1;
+				const response = await this.fetch( this.url, { headers: { Range: `bytes=${from}-${to}` }, signal: this.signal } );
+				if ( ! response.ok ) throw new Error( `${this.url}: HTTP ${response.status}` );
+				if ( response.status !== 206 ) {
+
+					// No range support: the whole resource, in order.
+					this.segments = [ { start: 0, end: this.length, filled: 0 } ];
+					await this._read( response, this.segments[ 0 ], this.base );
 					break;
 
 				}
 
-			}
+				await this._read( response, segment, 0 );
 
-			if ( this.received < this.length ) throw new Error( `${this.url}: the response ended after ${this.received} of ${this.length} bytes` );
+			}
 
 		} catch ( e ) {
 
@@ -193,40 +241,47 @@ function evaluateFrame0( mean, basis, q, V, K, F, s ) {
 
 }
 
-// Per codec vertex, the box of its positions over all F frames: Float32Array(6V), min xyz, max xyz.
-// Exact (f64 evaluation of spec section 2, every frame), O(3 V K F).
-export function computeVertexFrameBounds( mean, basis, q, V, K, F, s ) {
+// Per codec vertex, the box of its positions over all F frames (the keyframes: between them the
+// LINEAR or STEP weights stay in their hull): Float32Array(6V), min xyz then max xyz, from the
+// decoder's per-frame positions (a wasm evaluation, about 6 times faster than the same in JS),
+// widened by section 10's tolerance.
+function vertexFrameBounds( stream, V, F ) {
 
 	const out = new Float32Array( 6 * V );
-	const acc = new Float64Array( F );
-	// s * B as f64 rows, so the inner loop is one multiply-add.
-	const sb = new Float64Array( K * 3 * F );
-	for ( let i = 0; i < sb.length; i ++ ) sb[ i ] = s * basis[ i ];
+	for ( let v = 0; v < V; v ++ ) {
+
+		out[ 6 * v ] = out[ 6 * v + 1 ] = out[ 6 * v + 2 ] = Infinity;
+		out[ 6 * v + 3 ] = out[ 6 * v + 4 ] = out[ 6 * v + 5 ] = - Infinity;
+
+	}
+
+	let magnitude = 0;
+	for ( let g = 0; g < F; g ++ ) {
+
+		const p = stream.getPositions( g );
+		for ( let v = 0; v < V; v ++ ) {
+
+			const o = 6 * v;
+			for ( let a = 0; a < 3; a ++ ) {
+
+				const x = p[ 3 * v + a ];
+				if ( x < out[ o + a ] ) out[ o + a ] = x;
+				if ( x > out[ o + 3 + a ] ) out[ o + 3 + a ] = x;
+				if ( Math.abs( x ) > magnitude ) magnitude = Math.abs( x );
+
+			}
+
+		}
+
+	}
+
+	const e = R.tolerance( magnitude );
 	for ( let v = 0; v < V; v ++ ) {
 
 		for ( let a = 0; a < 3; a ++ ) {
 
-			for ( let g = 0; g < F; g ++ ) acc[ g ] = mean[ a * F + g ];
-			for ( let k = 0; k < K; k ++ ) {
-
-				const c = q[ v * K + k ];
-				if ( c === 0 ) continue;
-				const row = k * 3 * F + a * F;
-				for ( let g = 0; g < F; g ++ ) acc[ g ] += c * sb[ row + g ];
-
-			}
-
-			let lo = Infinity, hi = - Infinity;
-			for ( let g = 0; g < F; g ++ ) {
-
-				const x = acc[ g ];
-				if ( x < lo ) lo = x;
-				if ( x > hi ) hi = x;
-
-			}
-
-			out[ 6 * v + a ] = lo;
-			out[ 6 * v + 3 + a ] = hi;
+			out[ 6 * v + a ] -= e;
+			out[ 6 * v + 3 + a ] += e;
 
 		}
 
@@ -462,11 +517,12 @@ export class GLTFMorphPCACompression {
 
 		await decoder.ready;
 
+		const bufferLength = ( b ) => this._bufferLength( b );
+		if ( validate ) R.checkContainer( json, bufferLength( 0 ) );
 		const exts = indices.map( ( i ) => R.parseExtension( json, i ) );
 		if ( validate ) R.checkDeclared( json, exts );
-		const bufferLength = ( b ) => this._bufferLength( b );
-		if ( validate ) R.checkCoreData( json, bufferLength );
 		for ( const x of exts ) R.checkSections( json, x, bufferLength );
+		if ( validate ) R.checkCoreData( json, bufferLength, new Set( exts.flatMap( ( x ) => x.views ) ) );
 		R.checkShared( json, exts );
 		// R18 before the per-clip rules: a clip listed twice is reported as such, not as the
 		// sampler problems that follow from it.
@@ -665,7 +721,19 @@ export class GLTFMorphPCACompression {
 
 			}
 
-			this.streams.set( b, new StreamedBuffer( url, start, def.byteLength, this._signal, fetchImpl ) );
+			// The LEVEL sections of this buffer come last.
+			let lo = Infinity, hi = - Infinity;
+			for ( const x of exts ) for ( const v of x.sections.levels ) {
+
+				const bv = json.bufferViews[ v ];
+				if ( bv.buffer !== b ) continue;
+				lo = Math.min( lo, bv.byteOffset || 0 );
+				hi = Math.max( hi, ( bv.byteOffset || 0 ) + bv.byteLength );
+
+			}
+
+			const deferred = lo < hi ? [ lo, hi ] : null;
+			this.streams.set( b, new StreamedBuffer( url, start, def.byteLength, this._signal, fetchImpl, deferred ) );
 
 		}
 
@@ -840,7 +908,7 @@ export class GLTFMorphPCACompression {
 		const q = stream.getQuantized();
 		st.q = new Float32Array( q ); // |q| < 2^24 (A.9): exact in f32
 		st.p0 = evaluateFrame0( mean, basis, q, x.V, x.K, x.F, step );
-		st.vertexBounds = computeVertexFrameBounds( mean, basis, q, x.V, x.K, x.F, step );
+		st.vertexBounds = vertexFrameBounds( stream, x.V, x.F );
 		st.codecPositions = null;
 		st.codecInfluences = null;
 		st.restSmooth = null;
@@ -866,17 +934,24 @@ export class GLTFMorphPCACompression {
 			const primDef = json.meshes[ st.x.mesh ].primitives[ p ];
 			const hasNormal = mesh.geometry.attributes.normal !== undefined;
 			const normals = this.options.normals;
-			ps.normals = hasNormal && normals !== 'static';
+			ps.normals = hasNormal ? normals !== 'static' : normals === 'recompute';
+			if ( ps.normals && ! hasNormal ) {
+
+				// Asked for: smooth normals over the welded vertices, per frame.
+				mesh.geometry.setAttribute( 'normal', new BufferAttribute( new Float32Array( 3 * mesh.geometry.attributes.position.count ), 3 ) );
+
+			}
 			const path = this.options.path;
 			if ( path === 'morph' || path === 'cpu' ) ps.path = path;
 			else ps.path = T <= limit && ! ps.normals ? 'morph' : 'cpu';
 			if ( this.options.validate ) this._validateData( st, ps, primDef, mesh.geometry );
-			if ( ps.normals ) ps.restNormals = new Float32Array( mesh.geometry.attributes.normal.array );
+			if ( ps.normals && hasNormal ) ps.restNormals = new Float32Array( mesh.geometry.attributes.normal.array );
 			if ( ps.path === 'cpu' ) mesh.geometry.morphAttributes = {};
 			geometryStates.set( mesh.geometry, ps );
 			st.prims.push( ps );
 			st.meshes.add( mesh );
 			this._fill( ps );
+			if ( ps.path === 'cpu' ) updatePrimitive( ps, mesh );
 			this._hookObject( ps, mesh );
 			mesh.geometry.addEventListener( 'dispose', ps.onDispose = ( e ) => {
 
@@ -1170,7 +1245,7 @@ function updatePrimitive( ps, object ) {
 	const st = ps.mesh;
 	const x = st.x;
 	const K = x.K, V = x.V, T = 3 * K + 3;
-	if ( ! w || w.length < T ) return;
+	if ( ! w || w.length < T || ! st.q ) return;
 	if ( ps.lastInfluences && ps.lastObject === object ) {
 
 		let same = true;
@@ -1243,7 +1318,15 @@ function updatePrimitive( ps, object ) {
 
 		}
 
-		transportNormals( ps.restNormals, map, st.restSmooth, st.smooth, g.attributes.normal.array );
+		const out = g.attributes.normal.array;
+		if ( ps.restNormals ) transportNormals( ps.restNormals, map, st.restSmooth, st.smooth, out );
+		else for ( let i = 0; i < map.length; i ++ ) {
+
+			const c = 3 * map[ i ];
+			out[ 3 * i ] = st.smooth[ c ]; out[ 3 * i + 1 ] = st.smooth[ c + 1 ]; out[ 3 * i + 2 ] = st.smooth[ c + 2 ];
+
+		}
+
 		g.attributes.normal.needsUpdate = true;
 
 	}

@@ -648,6 +648,22 @@ export function failFallback( accessorIndex, message ) {
 
 }
 
+/**
+ * The GLB container (validate mode): a BIN chunk shorter than buffers[0].byteLength is a file cut
+ * short. `bodyLength` is the BIN chunk's byte count, undefined for a .gltf.
+ */
+export function checkContainer( json, bodyLength ) {
+
+	const b = ( json.buffers || [] )[ 0 ];
+	if ( bodyLength === undefined || ! isObject( b ) || b.uri !== undefined ) return;
+	if ( isInt( b.byteLength ) && bodyLength < b.byteLength ) {
+
+		fail( C.FILE_INVALID, '/buffers/0/byteLength', `the GLB's BIN chunk has ${bodyLength} bytes, buffers[0].byteLength is ${b.byteLength}: the file is cut short` );
+
+	}
+
+}
+
 /** R1 (validate mode). */
 export function checkDeclared( json, exts ) {
 
@@ -663,10 +679,11 @@ export function checkDeclared( json, exts ) {
  * Core glTF data the checks need (validate mode): every accessor lies inside its buffer view and
  * every buffer view inside its buffer (`bufferLength(i)` when known).
  */
-export function checkCoreData( json, bufferLength ) {
+export function checkCoreData( json, bufferLength, sectionViews ) {
 
 	( json.bufferViews || [] ).forEach( ( bv, i ) => {
 
+		if ( sectionViews.has( i ) ) return; // R4's
 		const len = bufferLength( bv.buffer );
 		const end = ( bv.byteOffset || 0 ) + bv.byteLength;
 		if ( len !== undefined && end > len ) fail( C.GLTF_DATA_INVALID, `/bufferViews/${i}`, `bytes ${bv.byteOffset || 0} + ${bv.byteLength} lie outside buffers[${bv.buffer}] (${len} bytes)` );

@@ -1,0 +1,237 @@
+// The three.js plugin in Node (GLTFLoader.parse, no WebGL) on generated files: playback against
+// `morphpack unpack`'s decoded form, the two paths, bounds, normals, the fallback / required /
+// no-decoder behaviours. Needs the native CLI (build/gltf-tools/morphpack) to make the files.
+import { test } from 'node:test';
+import { readFileSync } from 'node:fs';
+import { Vector3 } from 'three';
+import { MorphpackDecoder } from 'morphpack';
+import { GLTFMorphPCACompression, RULE_CODES, transportNormals } from 'morphpack/three';
+import { arrayBufferOf, cached, checkBounds, comparePlayback, haveCli, load, meshesOf, positionsAt, clipTimes } from './fixtures-three/support.js';
+
+const skip = haveCli ? false : 'needs the native morphpack CLI (build/gltf-tools/morphpack)';
+
+function sample( name, args ) {
+
+	return cached( name, [ 'sample', ...args ] );
+
+}
+
+function files() {
+
+	const src = sample( 'blob.glb', [ '--frames', '24', '--resolution', '10' ] );
+	const required = cached( 'blob-required.glb', [ 'pack', src, '--required', '--levels', '2' ] );
+	const fallback = cached( 'blob-fallback.glb', [ 'pack', src, '--levels', '2' ] );
+	return {
+		src, required, fallback,
+		requiredUnpacked: cached( 'blob-required-unpacked.glb', [ 'unpack', required ] ),
+		fallbackUnpacked: cached( 'blob-fallback-unpacked.glb', [ 'unpack', fallback ] ),
+	};
+
+}
+
+test( 'a packed file plays like its unpacked form, on both paths', { skip }, async ( t ) => {
+
+	const f = files();
+	const { gltf: reference } = await load( arrayBufferOf( f.requiredUnpacked ), { decoder: false } );
+	for ( const path of [ 'morph', 'cpu' ] ) {
+
+		const { gltf, plugin } = await load( arrayBufferOf( f.required ), { options: { path, normals: 'static' } } );
+		t.assert.strictEqual( plugin.active, true );
+		const mesh = meshesOf( gltf.scene )[ 0 ];
+		t.assert.strictEqual( GLTFMorphPCACompression.getInfo( mesh ).path, path );
+		t.assert.strictEqual( Boolean( mesh.geometry.morphAttributes.position ), path === 'morph' );
+		comparePlayback( t, gltf, reference, { frames: 24 } );
+		// Between keyframes too (LINEAR weights: the decoded positions interpolate linearly).
+		const times = clipTimes( gltf.animations[ 0 ] );
+		const mid = [ 0.5 * ( times[ 3 ] + times[ 4 ] ), 0.3 * times[ 10 ] + 0.7 * times[ 11 ] ];
+		const a = positionsAt( gltf, 0, mid ), b = positionsAt( reference, 0, mid );
+		for ( let i = 0; i < mid.length; i ++ ) {
+
+			let d = 0;
+			a[ i ].meshes[ 0 ].forEach( ( v, j ) => d = Math.max( d, Math.abs( v - b[ i ].meshes[ 0 ][ j ] ) ) );
+			t.assert.ok( d < 1e-4, `${path}: t=${mid[ i ]} differs by ${d}` );
+
+		}
+
+	}
+
+} );
+
+test( 'bounds come from every decoded frame, not from the target min/max', { skip }, async ( t ) => {
+
+	const f = files();
+	for ( const path of [ 'morph', 'cpu' ] ) {
+
+		const { gltf } = await load( arrayBufferOf( f.required ), { options: { path } } );
+		checkBounds( t, gltf );
+
+	}
+
+	// What three.js makes of the unpacked form alone (targets holding integers): far too large.
+	const { gltf: plain } = await load( arrayBufferOf( f.requiredUnpacked ), { decoder: false } );
+	const { gltf } = await load( arrayBufferOf( f.required ) );
+	const r0 = meshesOf( plain.scene )[ 0 ].geometry.boundingSphere.radius;
+	const r1 = meshesOf( gltf.scene )[ 0 ].geometry.boundingSphere.radius;
+	t.assert.ok( r0 > 20 * r1, `three.js's own sphere ${r0}, ours ${r1}` );
+
+} );
+
+test( 'the path follows the morph target limit (maxMorphTargets)', { skip }, async ( t ) => {
+
+	const f = files();
+	const K = JSON.parse( readFileSync( f.required ).subarray( 20, 20 + readFileSync( f.required ).readUInt32LE( 12 ) ).toString() ).meshes[ 0 ].extensions.EXT_morph_pca_compression.basisCount;
+	const T = 3 * K + 3;
+	const { gltf: reference } = await load( arrayBufferOf( f.requiredUnpacked ), { decoder: false } );
+	for ( const [ limit, path ] of [ [ T, 'morph' ], [ T - 1, 'cpu' ] ] ) {
+
+		const { gltf } = await load( arrayBufferOf( f.required ), { options: { maxMorphTargets: limit, normals: 'static' } } );
+		const mesh = meshesOf( gltf.scene )[ 0 ];
+		t.assert.strictEqual( GLTFMorphPCACompression.getInfo( mesh ).path, path, `limit ${limit}, ${T} targets` );
+		if ( path === 'cpu' ) t.assert.strictEqual( mesh.geometry.morphAttributes.position, undefined, 'no morph texture beyond the limit' );
+		t.assert.strictEqual( mesh.morphTargetInfluences.length, T, 'the mixer still drives 3K + 3 influences' );
+		comparePlayback( t, gltf, reference, { frames: 6 } );
+
+	}
+
+	// A renderer's limits: the smaller of array-texture layers and vertex uniforms - 64.
+	const renderer = { capabilities: { maxVertexUniforms: T + 64 - 1 }, getContext: () => ( { MAX_ARRAY_TEXTURE_LAYERS: 0x88FF, getParameter: ( p ) => p === 0x88FF ? 2048 : 1024 } ) };
+	const { gltf } = await load( arrayBufferOf( f.required ), { options: { renderer, normals: 'static' } } );
+	t.assert.strictEqual( GLTFMorphPCACompression.getInfo( meshesOf( gltf.scene )[ 0 ] ).path, 'cpu' );
+
+} );
+
+test( 'normals: rest normals turned with the welded smooth normals, per frame', { skip }, async ( t ) => {
+
+	const f = files();
+	const { gltf } = await load( arrayBufferOf( f.required ) ); // normals 'auto'
+	const mesh = meshesOf( gltf.scene )[ 0 ];
+	t.assert.strictEqual( GLTFMorphPCACompression.getInfo( mesh ).normals, 'transport' );
+	t.assert.strictEqual( GLTFMorphPCACompression.getInfo( mesh ).path, 'cpu' );
+	const rest = Float32Array.from( mesh.geometry.attributes.normal.array );
+	const times = clipTimes( gltf.animations[ 0 ] );
+	positionsAt( gltf, 0, [ times[ 0 ] ] );
+	const n0 = Float32Array.from( mesh.geometry.attributes.normal.array );
+	let d0 = 0;
+	n0.forEach( ( v, i ) => d0 = Math.max( d0, Math.abs( v - rest[ i ] ) ) );
+	t.assert.ok( d0 < 1e-5, `at frame 0 the normals are the file's (${d0})` );
+	// At a deformed frame: close to the smooth normals of that frame's positions (the sample's
+	// normals are smooth), and far from the rest normals where the surface turned.
+	positionsAt( gltf, 0, [ times[ 12 ] ] );
+	const g = mesh.geometry;
+	const n = g.attributes.normal.array;
+	const smooth = g.clone();
+	smooth.deleteAttribute( 'normal' );
+	smooth.computeVertexNormals();
+	const s = smooth.attributes.normal.array;
+	let meanTransport = 0, meanRest = 0;
+	const N = g.attributes.position.count;
+	for ( let i = 0; i < N; i ++ ) {
+
+		const a = new Vector3( n[ 3 * i ], n[ 3 * i + 1 ], n[ 3 * i + 2 ] );
+		t.assert.ok( Math.abs( a.length() - 1 ) < 1e-4, 'unit normals' );
+		const b = new Vector3( s[ 3 * i ], s[ 3 * i + 1 ], s[ 3 * i + 2 ] ).normalize();
+		const r = new Vector3( rest[ 3 * i ], rest[ 3 * i + 1 ], rest[ 3 * i + 2 ] );
+		meanTransport += a.angleTo( b ) / N;
+		meanRest += r.angleTo( b ) / N;
+
+	}
+
+	const deg = 180 / Math.PI;
+	t.assert.ok( meanTransport * deg < 0.5 * meanRest * deg, `transport ${meanTransport * deg} deg, rest ${meanRest * deg} deg from the frame's smooth normals` );
+	// A rigid rotation is followed exactly.
+	const axis = new Vector3( 1, 2, 3 ).normalize();
+	const m = [ new Vector3( 0, 0, 1 ), new Vector3( 0.6, 0.8, 0 ) ];
+	const rot = ( v ) => v.clone().applyAxisAngle( axis, 0.7 );
+	const restN = new Float32Array( [ ...m[ 1 ].toArray() ] );
+	const out = new Float32Array( 3 );
+	transportNormals( restN, new Uint32Array( [ 0 ] ), new Float32Array( m[ 0 ].toArray() ), new Float32Array( rot( m[ 0 ] ).toArray() ), out );
+	// The smallest rotation from a to R a turns a vector perpendicular to neither exactly like R
+	// only up to the twist about a; check the normal of a itself and the unit length.
+	transportNormals( new Float32Array( m[ 0 ].toArray() ), new Uint32Array( [ 0 ] ), new Float32Array( m[ 0 ].toArray() ), new Float32Array( rot( m[ 0 ] ).toArray() ), out );
+	t.assert.ok( new Vector3( ...out ).distanceTo( rot( m[ 0 ] ) ) < 1e-6 );
+
+} );
+
+test( 'a file without the extension loads as without the plugin', { skip }, async ( t ) => {
+
+	const f = files();
+	const { gltf: a, plugin } = await load( arrayBufferOf( f.src ) );
+	const { gltf: b } = await load( arrayBufferOf( f.src ), { decoder: false } );
+	t.assert.strictEqual( plugin.active, false );
+	comparePlayback( t, a, b, { frames: 4 } );
+	await plugin.complete;
+
+} );
+
+test( 'fallback form: without a decoder the fallback plays; with one the stream is decoded', { skip }, async ( t ) => {
+
+	const f = files();
+	const { gltf: reference } = await load( arrayBufferOf( f.fallbackUnpacked ), { decoder: false } );
+	const none = await load( arrayBufferOf( f.fallback ), { decoder: null } );
+	t.assert.strictEqual( none.plugin.active, false );
+	t.assert.strictEqual( GLTFMorphPCACompression.getInfo( meshesOf( none.gltf.scene )[ 0 ] ), null );
+	comparePlayback( t, none.gltf, reference, { frames: 6 } );
+	const unsupported = await load( arrayBufferOf( f.fallback ), { decoder: { supported: false, ready: Promise.resolve() } } );
+	t.assert.strictEqual( unsupported.plugin.active, false );
+	const decoded = await load( arrayBufferOf( f.fallback ), { options: { validate: true } } );
+	t.assert.strictEqual( decoded.plugin.active, true );
+	comparePlayback( t, decoded.gltf, reference, { frames: 6 } );
+
+} );
+
+test( 'required form without a decoder: the load rejects (as EXT_meshopt_compression does)', { skip }, async ( t ) => {
+
+	const f = files();
+	for ( const decoder of [ null, { supported: false, ready: Promise.resolve() } ] ) {
+
+		await t.assert.rejects( load( arrayBufferOf( f.required ), { decoder } ), ( e ) => e.code === RULE_CODES.DECODER_MISSING && /decoder/.test( e.message ) );
+
+	}
+
+} );
+
+test( 'a mesh used by two nodes: both instances play', { skip }, async ( t ) => {
+
+	const f = files();
+	const bytes = new Uint8Array( readFileSync( f.required ) );
+	// Add a second node with the same mesh, and a channel driving it, to the JSON chunk.
+	const jsonLength = new DataView( bytes.buffer ).getUint32( 12, true );
+	const json = JSON.parse( new TextDecoder().decode( bytes.subarray( 20, 20 + jsonLength ) ) );
+	const meshNode = json.nodes.findIndex( ( n ) => n.mesh === 0 );
+	json.nodes.push( { mesh: 0, name: 'second', translation: [ 5, 0, 0 ] } );
+	json.scenes[ json.scene || 0 ].nodes.push( json.nodes.length - 1 );
+	const anim = json.animations[ 0 ];
+	const ch = anim.channels.find( ( c ) => c.target.node === meshNode );
+	anim.channels.push( { sampler: ch.sampler, target: { node: json.nodes.length - 1, path: 'weights' } } );
+	const text = new TextEncoder().encode( JSON.stringify( json ) );
+	const padded = ( text.length + 3 ) & ~ 3;
+	const bin = bytes.subarray( 20 + jsonLength );
+	const out = new Uint8Array( 20 + padded + bin.length );
+	const dv = new DataView( out.buffer );
+	out.set( bytes.subarray( 0, 12 ) );
+	dv.setUint32( 8, out.length, true );
+	dv.setUint32( 12, padded, true );
+	dv.setUint32( 16, 0x4E4F534A, true );
+	out.fill( 0x20, 20, 20 + padded );
+	out.set( text, 20 );
+	out.set( bin, 20 + padded );
+	const { gltf } = await load( out.buffer, { options: { path: 'cpu', normals: 'static' } } );
+	const meshes = meshesOf( gltf.scene );
+	t.assert.strictEqual( meshes.length, 2 );
+	t.assert.strictEqual( meshes[ 0 ].geometry, meshes[ 1 ].geometry );
+	const times = clipTimes( gltf.animations[ 0 ] );
+	const p = positionsAt( gltf, 0, [ times[ 7 ] ] )[ 0 ].meshes;
+	t.assert.deepStrictEqual( Array.from( p[ 0 ] ), Array.from( p[ 1 ] ) );
+	t.assert.ok( typeof meshes[ 1 ].onBeforeRender === 'function' && meshes[ 1 ].onBeforeRender.__morphpack, 'the clone is driven too' );
+
+} );
+
+test( 'Node without WebGL: decoder and plugin import, parse gives geometry and animation', { skip }, async ( t ) => {
+
+	await MorphpackDecoder.ready;
+	const f = files();
+	const { gltf } = await load( arrayBufferOf( f.required ) );
+	t.assert.ok( gltf.animations.length >= 1 );
+	t.assert.ok( meshesOf( gltf.scene )[ 0 ].geometry.index.count > 0 );
+
+} );
