@@ -390,6 +390,32 @@ export function transportNormals( rest, map, n0, n1, out ) {
 
 // ---------------------------------------------------------------------------------------------
 
+// The promise, or a rejection with code ABORTED as soon as one of the signals aborts.
+function untilAborted( promise, signals ) {
+
+	for ( const s of signals ) if ( s.aborted ) return Promise.reject( abortError( s.reason ) );
+	return new Promise( ( resolve, reject ) => {
+
+		const stop = ( e ) => {
+
+			for ( const s of signals ) s.removeEventListener( 'abort', onAbort );
+			return e;
+
+		};
+
+		const onAbort = ( e ) => reject( stop( abortError( e.target.reason ) ) );
+		for ( const s of signals ) s.addEventListener( 'abort', onAbort );
+		promise.then( ( v ) => {
+
+			stop();
+			resolve( v );
+
+		}, ( e ) => reject( stop( e ) ) );
+
+	} );
+
+}
+
 /** Per compressed mesh. */
 class MeshState {
 
@@ -743,8 +769,7 @@ export class GLTFMorphPCACompression {
 
 		const v = st.x.views[ i ];
 		const bv = this.parser.json.bufferViews[ v ];
-		const buffer = await this.parser.getDependency( 'bufferView', v );
-		if ( this._signal.aborted ) throw abortError( this._signal.reason );
+		const buffer = await untilAborted( this.parser.getDependency( 'bufferView', v ), [ this._signal, st.abort.signal ] );
 		if ( buffer.byteLength !== bv.byteLength ) {
 
 			throw ruleError( CODES.SECTION_VIEW_INVALID, `${st.x.ptr}/sections/${st.x.viewNames[ i ]}`, `bufferViews[${v}] has ${buffer.byteLength} of its ${bv.byteLength} bytes` );
@@ -874,7 +899,6 @@ export class GLTFMorphPCACompression {
 			for ( let i = coarseIndex + 1; i < x.views.length; i ++ ) {
 
 				const b = await this._sectionBytes( st, i );
-				if ( this._signal.aborted || st.abort.signal.aborted ) throw abortError( this._signal.reason || st.abort.signal.reason );
 				try {
 
 					stream.addSection( b );
@@ -955,7 +979,10 @@ export class GLTFMorphPCACompression {
 			this._hookObject( ps, mesh );
 			mesh.geometry.addEventListener( 'dispose', ps.onDispose = ( e ) => {
 
-				if ( e.target === ps.geometry && ! ps.swapping ) st.abort.abort( new Error( 'the geometry was disposed' ) );
+				if ( e.target !== ps.geometry || ps.swapping || st.final ) return;
+				st.abort.abort( new Error( 'the geometry was disposed' ) );
+				// Nothing left to stream for: stop the requests.
+				if ( [ ...this.states.values() ].every( ( s ) => s.final || s.abort.signal.aborted ) ) this._abort.abort( new Error( 'every geometry was disposed' ) );
 
 			} );
 
