@@ -861,7 +861,9 @@ function traverseCoarse(mesh) {
   // Cached P and G of undecoded non-hub vertices; re-evaluated in the 2-ring of each decoded
   // vertex, which holds every vertex whose gates(x) can change (a, b are neighbours of x, c a
   // neighbour of a).
-  const P = new Int32Array(V), G = new Int32Array(V), hubReady = new Uint8Array(V);
+  // `frontier` holds the undecoded non-hub vertices with G > 0, `hubs` the undecoded hubs with a
+  // decoded neighbour: the candidates of the greedy growth.
+  const P = new Int32Array(V), G = new Int32Array(V), frontier = new Set(), hubs = new Set();
   const neighbours = (u) => {
     const s = new Set();
     for (const t of mesh.incident[u]) for (const w of mesh.corners(t)) if (w !== u) s.add(w);
@@ -870,15 +872,19 @@ function traverseCoarse(mesh) {
   const decode = (u, predictor, refs) => {
     order.push({ vertex: u, predictor, refs });
     decoded[u] = 1;
+    frontier.delete(u);
+    hubs.delete(u);
     const ring1 = neighbours(u);
     const ring2 = new Set(ring1);
     for (const w of ring1) for (const y of neighbours(w)) ring2.add(y);
-    for (const x of ring1) if (isHub(x)) hubReady[x] = 1;
+    for (const x of ring1) if (isHub(x) && !decoded[x]) hubs.add(x);
     for (const x of ring2) {
       if (decoded[x] || isHub(x)) continue;
       const g = gates(x);
       P[x] = g.P;
       G[x] = g.G;
+      if (g.G > 0) frontier.add(x);
+      else frontier.delete(x);
     }
   };
 
@@ -904,15 +910,10 @@ function traverseCoarse(mesh) {
     }
     for (;;) {
       let best = -1, hub = -1;
-      for (let x = 0; x < V; x++) {
-        if (decoded[x] || !mesh.alive[x]) continue;
-        if (isHub(x)) {
-          if (hubReady[x] && hub < 0) hub = x;
-          continue;
-        }
-        if (G[x] === 0) continue;
-        if (best < 0 || P[x] > P[best] || (P[x] === P[best] && G[x] > G[best])) best = x;
+      for (const x of frontier) {
+        if (best < 0 || P[x] > P[best] || (P[x] === P[best] && (G[x] > G[best] || (G[x] === G[best] && x < best)))) best = x;
       }
+      for (const x of hubs) if (hub < 0 || x < hub) hub = x;
       const x = best >= 0 ? best : hub;
       if (x < 0) break;
       const g = gates(x);
@@ -1083,7 +1084,7 @@ export function createDecoder(header, triangles = null) {
         if (alpha > 4) fail('A.8-3', CORRUPT, `LEVEL ${s}: correction ${alpha} above 4`);
         const nq = q.slice(), nr = residual.slice(), nm = models ? models.slice() : null;
         const reader = makeResidualReader(h, classes, payload.subarray(1), `LEVEL ${s}`, nm);
-        const nbs = alpha > 0 ? grouping.mesh.neighboursAt(s) : null;
+        const nbs = alpha > 0 ? grouping.mesh.neighboursAt(s).map((set) => [...set]) : null;
         const rs = grouping.removed[s - 1], ls = grouping.links[s - 1];
         const pred = new Array(K), r = new Array(K);
         for (let i = 0; i < rs.length; i++) {
@@ -1093,8 +1094,8 @@ export function createDecoder(header, triangles = null) {
             let a = 0, c = 0;
             for (const u of L) {
               a += nq[u * K + k];
-              if (nbs[u].size === 0) continue;
-              c += na(nq, K, [...nbs[u]], k) - nq[u * K + k];
+              if (nbs[u].length === 0) continue;
+              c += na(nq, K, nbs[u], k) - nq[u * K + k];
             }
             pred[k] = floordiv(8 * a - 2 * alpha * c + 4 * m, 8 * m);
           }
