@@ -100,7 +100,7 @@ test( 'the path follows the morph target limit (maxMorphTargets)', { skip }, asy
 
 } );
 
-test( 'normals: rest normals turned with the welded smooth normals, per frame', { skip }, async ( t ) => {
+test( 'normals: rest normals turned with the smooth normals of the primitive\'s triangles, per frame', { skip }, async ( t ) => {
 
 	const f = files();
 	const { gltf } = await load( arrayBufferOf( f.required ) ); // normals 'auto'
@@ -138,17 +138,13 @@ test( 'normals: rest normals turned with the welded smooth normals, per frame', 
 
 	const deg = 180 / Math.PI;
 	t.assert.ok( meanTransport * deg < 0.5 * meanRest * deg, `transport ${meanTransport * deg} deg, rest ${meanRest * deg} deg from the frame's smooth normals` );
-	// A rigid rotation is followed exactly.
-	const axis = new Vector3( 1, 2, 3 ).normalize();
-	const m = [ new Vector3( 0, 0, 1 ), new Vector3( 0.6, 0.8, 0 ) ];
-	const rot = ( v ) => v.clone().applyAxisAngle( axis, 0.7 );
-	const restN = new Float32Array( [ ...m[ 1 ].toArray() ] );
+	// The rotation that takes a to b takes a itself exactly to b, and keeps unit length.
+	const a0 = new Vector3( 0, 0, 1 ), b0 = a0.clone().applyAxisAngle( new Vector3( 1, 2, 3 ).normalize(), 0.7 );
 	const out = new Float32Array( 3 );
-	transportNormals( restN, new Uint32Array( [ 0 ] ), new Float32Array( m[ 0 ].toArray() ), new Float32Array( rot( m[ 0 ] ).toArray() ), out );
-	// The smallest rotation from a to R a turns a vector perpendicular to neither exactly like R
-	// only up to the twist about a; check the normal of a itself and the unit length.
-	transportNormals( new Float32Array( m[ 0 ].toArray() ), new Uint32Array( [ 0 ] ), new Float32Array( m[ 0 ].toArray() ), new Float32Array( rot( m[ 0 ] ).toArray() ), out );
-	t.assert.ok( new Vector3( ...out ).distanceTo( rot( m[ 0 ] ) ) < 1e-6 );
+	transportNormals( new Float32Array( a0.toArray() ), new Uint32Array( [ 0 ] ), new Float32Array( a0.toArray() ), new Float32Array( b0.toArray() ), out );
+	t.assert.ok( new Vector3( ...out ).distanceTo( b0 ) < 1e-6 );
+	transportNormals( new Float32Array( [ 0.6, 0.8, 0 ] ), new Uint32Array( [ 0 ] ), new Float32Array( a0.toArray() ), new Float32Array( b0.toArray() ), out );
+	t.assert.ok( Math.abs( new Vector3( ...out ).length() - 1 ) < 1e-6 );
 
 } );
 

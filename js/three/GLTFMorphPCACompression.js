@@ -937,6 +937,7 @@ export class GLTFMorphPCACompression {
 		st.codecInfluences = null;
 		st.restSmooth = null;
 		st.smooth = null;
+		for ( const ps of st.prims ) ps.restSplit = null;
 		if ( st.prims.length ) for ( const ps of st.prims ) this._fill( ps );
 
 	}
@@ -959,17 +960,27 @@ export class GLTFMorphPCACompression {
 			const hasNormal = mesh.geometry.attributes.normal !== undefined;
 			const normals = this.options.normals;
 			ps.normals = hasNormal ? normals !== 'static' : normals === 'recompute';
+			ps.split = this.options.normalTopology !== 'welded';
+			if ( ps.normals && hasNormal && normals === 'auto' && turnsOver( st, ps, mesh.geometry ) ) {
+
+				// The surface turns inside out in places (normals recomputed from positions flip):
+				// the stored normals are then the better guess (spec section 9).
+				ps.normals = false;
+
+			}
+
+			if ( this.options.validate ) this._validateData( st, ps, primDef, mesh.geometry );
+			if ( ps.normals && hasNormal ) ps.restNormals = new Float32Array( mesh.geometry.attributes.normal.array );
 			if ( ps.normals && ! hasNormal ) {
 
 				// Asked for: smooth normals over the welded vertices, per frame.
 				mesh.geometry.setAttribute( 'normal', new BufferAttribute( new Float32Array( 3 * mesh.geometry.attributes.position.count ), 3 ) );
 
 			}
+
 			const path = this.options.path;
 			if ( path === 'morph' || path === 'cpu' ) ps.path = path;
 			else ps.path = T <= limit && ! ps.normals ? 'morph' : 'cpu';
-			if ( this.options.validate ) this._validateData( st, ps, primDef, mesh.geometry );
-			if ( ps.normals && hasNormal ) ps.restNormals = new Float32Array( mesh.geometry.attributes.normal.array );
 			if ( ps.path === 'cpu' ) mesh.geometry.morphAttributes = {};
 			geometryStates.set( mesh.geometry, ps );
 			st.prims.push( ps );
@@ -1255,6 +1266,53 @@ export class GLTFMorphPCACompression {
 
 }
 
+// Whether, at up to 8 sampled frames, more than 1 % of the primitive's vertices have smooth
+// normals (over its own triangles) turned by more than 90 degrees from frame 0.
+function turnsOver( st, ps, geometry ) {
+
+	const x = st.x, K = x.K, F = x.F, map = ps.map, N = map.length;
+	const idx = geometry.index ? geometry.index.array : Uint32Array.from( { length: N }, ( _, i ) => i );
+	const { mean, basis, step } = st.basis;
+	const p = new Float32Array( 3 * N ), n0 = new Float32Array( 3 * N ), n1 = new Float32Array( 3 * N );
+	const frame = ( g ) => {
+
+		const w = clipWeights( mean, basis, K, F, step, g, 1 );
+		for ( let i = 0; i < N; i ++ ) {
+
+			const c = map[ i ];
+			for ( let a = 0; a < 3; a ++ ) {
+
+				let v = st.p0[ 3 * c + a ] + w[ 3 * K + a ];
+				for ( let k = 0; k < K; k ++ ) v += st.q[ c * K + k ] * w[ 3 * k + a ];
+				p[ 3 * i + a ] = v;
+
+			}
+
+		}
+
+	};
+
+	frame( 0 );
+	accumulateNormals( p, idx, n0 );
+	let flipped = 0, total = 0;
+	const samples = Math.min( 8, F - 1 );
+	for ( let j = 1; j <= samples; j ++ ) {
+
+		frame( Math.round( j * ( F - 1 ) / samples ) );
+		accumulateNormals( p, idx, n1 );
+		for ( let i = 0; i < 3 * N; i += 3 ) {
+
+			if ( n0[ i ] * n1[ i ] + n0[ i + 1 ] * n1[ i + 1 ] + n0[ i + 2 ] * n1[ i + 2 ] < 0 ) flipped ++;
+			total ++;
+
+		}
+
+	}
+
+	return total > 0 && flipped > 0.01 * total;
+
+}
+
 function baseValue( st, c, a ) {
 
 	const x = st.x;
@@ -1329,7 +1387,26 @@ function updatePrimitive( ps, object ) {
 	}
 
 	pos.needsUpdate = true;
-	if ( ps.normals && g.attributes.normal ) {
+	if ( ps.normals && g.attributes.normal && ps.split && ps.restNormals ) {
+
+		// Over the primitive's own triangles (glTF vertices, splits kept).
+		const idx = g.index ? g.index.array : ( ps.sequence || ( ps.sequence = Uint32Array.from( { length: map.length * 3 / 3 }, ( _, i ) => i ) ) );
+		if ( ! ps.restSplit ) {
+
+			const p0 = new Float32Array( 3 * map.length );
+			for ( let i = 0; i < map.length; i ++ ) for ( let a = 0; a < 3; a ++ ) p0[ 3 * i + a ] = st.p0[ 3 * map[ i ] + a ];
+			ps.restSplit = new Float32Array( 3 * map.length );
+			accumulateNormals( p0, idx, ps.restSplit );
+			ps.identity = Uint32Array.from( { length: map.length }, ( _, i ) => i );
+
+		}
+
+		ps.splitNow = ps.splitNow || new Float32Array( 3 * map.length );
+		accumulateNormals( arr, idx, ps.splitNow );
+		transportNormals( ps.restNormals, ps.identity, ps.restSplit, ps.splitNow, g.attributes.normal.array );
+		g.attributes.normal.needsUpdate = true;
+
+	} else if ( ps.normals && g.attributes.normal ) {
 
 		if ( ! st.restSmooth ) {
 
