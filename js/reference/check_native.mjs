@@ -16,6 +16,7 @@ import { execFileSync } from 'node:child_process';
 import { join, dirname } from 'node:path';
 import { tmpdir } from 'node:os';
 import { parseGltf, decodeGltfStreams, decodedFormMismatches } from './gltf.js';
+import { coverage } from './morphpack_reference.js';
 
 const args = process.argv.slice(2);
 let morphpack = 'build/gltf-tools/morphpack', shared = '../shared/data';
@@ -25,33 +26,36 @@ for (let i = 0; i < args.length; i++) {
 }
 const dir = mkdtempSync(join(tmpdir(), 'mpk-native-'));
 
-// A wavy disk: centre 0 joined to a ring of `ring` vertices (a hub when ring > 64), then
-// `rings` more rings; optional isolated vertex, degenerate face and duplicated face.
+// A wavy disk: a ring of `ring` vertices around a centre (a hub when ring > 64: more than 64
+// triangles), then `rings - 1` more rings; the centre gets the index after the rings, so that
+// it and its fan (listed last) are not the first root and root triangle of the traversal; optional isolated vertex (last index),
+// degenerate face and duplicated face.
 function writeDisk(name, { ring = 100, rings = 4, isolated = false, degenerate = false, duplicate = false, frames = 8 }) {
   const folder = join(dir, name);
   mkdirSync(folder);
   const faces = [];
-  const id = (r, i) => 1 + (r - 1) * ring + (i % ring); // ring r >= 1, 0-based vertex id
-  for (let i = 0; i < ring; i++) faces.push([0, id(1, i), id(1, i + 1)]);
+  const id = (r, i) => (r - 1) * ring + (i % ring); // ring r >= 1
+  const centre = rings * ring;
   for (let r = 1; r < rings; r++) {
     for (let i = 0; i < ring; i++) {
       faces.push([id(r, i), id(r + 1, i), id(r + 1, i + 1)]);
       faces.push([id(r, i), id(r + 1, i + 1), id(r, i + 1)]);
     }
   }
-  const V = 1 + rings * ring + (isolated ? 1 : 0);
+  for (let i = 0; i < ring; i++) faces.push([centre, id(1, i), id(1, i + 1)]); // the fan last: not the root triangle
+  const V = centre + 1 + (isolated ? 1 : 0);
   if (degenerate) faces.push([id(2, 3), id(2, 3), id(2, 4)]);
   if (duplicate) faces.push(faces[faces.length - (degenerate ? 2 : 1)].slice());
   for (let f = 0; f < frames; f++) {
     const lines = [];
     for (let v = 0; v < V; v++) {
-      let x = 0, y = 0, z = 0;
-      if (v > 0 && v <= rings * ring) {
-        const r = 1 + Math.floor((v - 1) / ring), a = (2 * Math.PI * ((v - 1) % ring)) / ring;
+      let x = 0, y = 0;
+      if (v < centre) {
+        const r = 1 + Math.floor(v / ring), a = (2 * Math.PI * (v % ring)) / ring;
         x = r * Math.cos(a);
         y = r * Math.sin(a);
-      } else if (v > rings * ring) x = rings + 2;
-      z = 0.3 * Math.sin(0.7 * x + 0.4 * f) * Math.cos(0.5 * y - 0.3 * f) + 0.05 * f;
+      } else if (v > centre) x = rings + 2;
+      const z = 0.3 * Math.sin(0.7 * x + 0.4 * f) * Math.cos(0.5 * y - 0.3 * f) + 0.05 * f;
       lines.push(`v ${x.toFixed(6)} ${y.toFixed(6)} ${z.toFixed(6)}`);
     }
     for (const t of faces) lines.push(`f ${t[0] + 1} ${t[1] + 1} ${t[2] + 1}`);
@@ -109,6 +113,7 @@ if (existsSync(shared)) {
 let pass = 0, total = 0;
 for (const [name, input, extra] of inputs) {
   const variants = [
+    ['fallback --levels 0', ['--levels', '0'], false], // decimation can take a hub's fan below 65 triangles
     ['fallback --levels 4', ['--levels', '4'], false],
     ['--required --levels 3', ['--required', '--levels', '3'], true],
     ['--required --fast-decode --levels 2', ['--required', '--fast-decode', '--levels', '2'], true],
@@ -132,3 +137,4 @@ for (const [name, input, extra] of inputs) {
 }
 rmSync(dir, { recursive: true, force: true });
 console.log(`${pass} of ${total} packed files decode to the native decoded form`);
+console.log(`paths taken: ${[...coverage].map(([p, c]) => `${p} ${c}`).join('; ')}`);

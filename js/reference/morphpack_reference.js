@@ -50,6 +50,10 @@ const CHECKSUM = 'MPK_ERROR_CHECKSUM', CORRUPT = 'MPK_ERROR_CORRUPT', TOPOLOGY =
 const LIMIT = 'MPK_ERROR_LIMIT', TRAILING = 'MPK_ERROR_TRAILING', ORDER = 'MPK_ERROR_ORDER';
 const ARGUMENT = 'MPK_ERROR_ARGUMENT';
 
+// Counts of the decoder paths taken (for measuring what the vectors cover; see coverage.mjs).
+export const coverage = new Map();
+const hit = (path) => coverage.set(path, (coverage.get(path) || 0) + 1);
+
 function fail(rule, code, message) {
   throw new MorphpackError(rule, code, message);
 }
@@ -215,6 +219,7 @@ class RangeDecoder {
     while (i < 14 && this.bit(models, ctx + 2 + i) === 1) i++;
     let magnitude = i;
     if (i === 14) {
+      hit('integer escape');
       let e = 0;
       while (this.bit(models, ctx + 16 + e) === 1) {
         e++;
@@ -289,6 +294,7 @@ class StaticDecoder {
       const freq = new Array(16).fill(0);
       if (tr.read(1) === 0) {
         freq[0] = 4096;
+        hit('static: context without table');
       } else {
         const mask = tr.read(16);
         if (mask === 0) fail('A.16-2', CORRUPT, `${section}: table ${c} has an empty mask`);
@@ -347,9 +353,11 @@ class StaticDecoder {
     let m;
     if (t <= 7) m = t;
     else if (t <= 14) {
+      hit('static: token 8..14');
       const n = t - 5;
       m = 2 ** n + this.raw.read(n);
     } else {
+      hit('static: token 15');
       const e = this.raw.read(5);
       if (e > 28) fail('A.16-4', CORRUPT, `${this.section}: escape length ${e} above 28`);
       m = 1024 + (2 ** e + this.raw.read(e)) - 1;
@@ -485,6 +493,7 @@ function decodeConnectivity(payload, V, T) {
         }
       }
       emit(v[0], v[1], v[2]);
+      hit(v[0] !== v[1] && v[1] !== v[2] && v[2] !== v[0] ? 'connectivity: seed' : 'connectivity: degenerate seed');
       if (v[0] !== v[1] && v[1] !== v[2] && v[2] !== v[0]) {
         createGate(v[2], v[0]);
         createGate(v[1], v[2]);
@@ -542,6 +551,7 @@ function decodeConnectivity(payload, V, T) {
         cls = EXPLICIT;
       }
       emit(b, a, c);
+      hit(`connectivity: ${['SEED', 'NEW', 'RIGHT', 'LEFT', 'CLOSE', 'DEEP', 'EXPLICIT'][cls]}${repeat ? ' (repeat query)' : ''}`);
       // Attach (4.4).
       const right = sg[0] >= 0 && sv[0] === c ? sg[0] : sg[2] >= 0 && sv[2] === c ? sg[2] : -1;
       const left = sg[1] >= 0 && sv[1] === c ? sg[1] : sg[3] >= 0 && sv[3] === c ? sg[3] : -1;
@@ -587,6 +597,7 @@ function decodeBasis(payload, h) {
     if (!isPositiveFiniteBits(bits)) fail('A.5-2', CORRUPT, `BASIS step of vector ${i} is ${f32FromBits(bits)}`);
     const order = payload[5 * i + 4];
     if (order > 2) fail('A.5-3', CORRUPT, `BASIS predictor order of vector ${i} is ${order}`);
+    hit(`basis: order ${order}`);
     stepBits.push(bits);
     steps.push(f32FromBits(bits));
     orders.push(order);
@@ -735,7 +746,7 @@ class ReplayMesh {
           bestScore = score;
         }
       }
-      if (best < 0) return null;
+      if (best < 0) { hit('grouping: no ear candidate'); return null; }
       const l = (best + p - 1) % p, r = (best + 1) % p;
       fill.push([poly[l], poly[best], poly[r]]);
       deg[l]++;
@@ -749,7 +760,7 @@ class ReplayMesh {
         if (c.includes(v)) continue;
         let hits = 0;
         for (const x of c) if (x === poly[1] || x === poly[2]) hits++;
-        if (hits === 2) return null;
+        if (hits === 2) { hit('grouping: n = 3 face rule'); return null; }
       }
     }
     fill.push([poly[0], poly[1], poly[2]]);
@@ -803,6 +814,7 @@ function decodeGrouping(payload, h, triangles) {
       rc.check();
       if (bit === 0) continue;
       for (const u of plan.cycle) locked[u] = 1;
+      hit(m === 3 ? 'grouping: removal of degree 3' : 'grouping: removal of degree > 3');
       rs.push(v);
       ls.push(plan.cycle);
       mesh.applyRemoval(v, plan, s);
@@ -871,6 +883,7 @@ function traverseCoarse(mesh) {
   };
   const decode = (u, predictor, refs) => {
     order.push({ vertex: u, predictor, refs });
+    hit(`coarse: ${predictor}${predictor === FIRST ? (refs.length ? ' after a root' : ' (first)') : ''}`);
     decoded[u] = 1;
     frontier.delete(u);
     hubs.delete(u);
@@ -891,6 +904,7 @@ function traverseCoarse(mesh) {
   for (let root = 0; root < V; root++) {
     if (!mesh.alive[root] || decoded[root]) continue;
     if (mesh.incident[root].size === 0) {
+      hit('coarse: isolated vertex');
       decode(root, FIRST, previousRoot < 0 ? [] : [previousRoot]);
       previousRoot = root;
       continue;
@@ -916,6 +930,7 @@ function traverseCoarse(mesh) {
       for (const x of hubs) if (hub < 0 || x < hub) hub = x;
       const x = best >= 0 ? best : hub;
       if (x < 0) break;
+      if (x === hub) hit('coarse: hub chosen');
       const g = gates(x);
       if (g.P > 0) decode(x, PARALLELOGRAM, g.refs);
       else if (g.G > 0) decode(x, AVERAGE, g.fallback);
@@ -1018,6 +1033,9 @@ function predictUnrefined(q, K, grouping, first) {
 export function createDecoder(header, triangles = null) {
   const h = readHeader(header);
   const V = h.vertexCount, T = h.triangleCount, K = h.basisCount, n = h.levelCount;
+  if (K === 0) hit('header: K = 0');
+  if (((h.stepBits >>> 23) & 0xff) === 0) hit('header: subnormal step');
+  hit(`header: ${h.hasConnectivity ? 'CONNECTIVITY' : 'carrier triangles'}, ${h.staticTables ? 'static tables' : 'range coded'}`);
   let fullTriangles = null;
   // A.9-2 depends on the HEADER alone; it holds for streams with a CONNECTIVITY section too
   // (their list is the full-resolution list of A.9.2, A.15), so it is checked first for both.
@@ -1082,6 +1100,7 @@ export function createDecoder(header, triangles = null) {
         if (payload.length === 0) fail('A.8-2', TRUNCATED, `LEVEL ${s}: empty payload`);
         const alpha = payload[0];
         if (alpha > 4) fail('A.8-3', CORRUPT, `LEVEL ${s}: correction ${alpha} above 4`);
+        hit(`level: alpha ${alpha}`);
         const nq = q.slice(), nr = residual.slice(), nm = models ? models.slice() : null;
         const reader = makeResidualReader(h, classes, payload.subarray(1), `LEVEL ${s}`, nm);
         const nbs = alpha > 0 ? grouping.mesh.neighboursAt(s).map((set) => [...set]) : null;
