@@ -140,19 +140,20 @@ export function startServer({ mounts, routes = {}, port = 0, host = '127.0.0.1',
       return;
     }
     if (log) log(`${req.method} ${req.url}${req.headers.range ? ' ' + req.headers.range : ''}`);
-    if (req.method !== 'GET' && req.method !== 'HEAD') {
-      res.writeHead(405);
-      res.end();
-      return;
-    }
     const route = routes[url.pathname];
     if (route) {
+      // Routes see every method (the test runner takes uploads by POST).
       try {
         route(req, res, url);
       } catch (e) {
         res.writeHead(500, { 'Content-Type': 'text/plain' });
         res.end(String(e && e.stack || e));
       }
+      return;
+    }
+    if (req.method !== 'GET' && req.method !== 'HEAD') {
+      res.writeHead(405);
+      res.end();
       return;
     }
     let pathname;

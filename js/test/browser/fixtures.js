@@ -107,10 +107,13 @@ export function gltfModelFile(name) {
   requireShared();
   const dir = path.join(SHARED, 'gltf', name);
   if (!fs.existsSync(dir)) throw new Skip(`${dir} absent`);
-  const files = fs.readdirSync(dir).filter((f) => /\.(glb|gltf)$/i.test(f)).sort();
-  const pick = files.find((f) => f.toLowerCase().endsWith('.glb')) || files[0];
-  if (!pick) throw new Error(`${dir}: no .glb or .gltf`);
-  return path.join(dir, pick);
+  // The model's file, in the folder or one level down (glTF/), as bench/run.py finds it.
+  for (const d of [dir, ...fs.readdirSync(dir).map((n) => path.join(dir, n)).filter((p) => fs.statSync(p).isDirectory())]) {
+    const files = fs.readdirSync(d).filter((f) => /\.(glb|gltf)$/i.test(f)).sort();
+    const pick = files.find((f) => f.toLowerCase().endsWith('.glb')) || files[0];
+    if (pick) return path.join(d, pick);
+  }
+  throw new Error(`${dir}: no .glb or .gltf`);
 }
 
 export function gltfModels() {
@@ -220,124 +223,71 @@ function nonDegenerate(t) {
   return out;
 }
 
-/**
- * order[sourceVertex] = packed vertex, for a file whose vertices pack --required renumbered
- * (spec A.15). Each packed vertex is matched to the source vertex nearest to it in two
- * frames at once (the decoded positions are within the codec's error of their source), then
- * the match is proven: it must be one to one and take every source triangle to a triangle of
- * the packed file (as a vertex set), so a wrong match fails instead of skewing the figure.
- */
-export function vertexCorrespondence(srcA, srcB, packA, packB) {
-  const V = srcA.positions.length / 3;
-  const sa = srcA.positions, sb = srcB.positions, pa = packA.positions, pb = packB.positions;
-  // A uniform grid over frame A's source positions.
-  let lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < V; i++) for (let c = 0; c < 3; c++) { lo[c] = Math.min(lo[c], sa[3 * i + c]); hi[c] = Math.max(hi[c], sa[3 * i + c]); }
-  const n = Math.max(1, Math.round(Math.cbrt(V / 2)));
-  const size = [0, 1, 2].map((c) => (hi[c] - lo[c]) / n || 1);
-  const cellOf = (x, c) => Math.min(n - 1, Math.max(0, Math.floor((x - lo[c]) / size[c])));
-  const cells = new Map();
-  for (let i = 0; i < V; i++) {
-    const k = (cellOf(sa[3 * i], 0) * n + cellOf(sa[3 * i + 1], 1)) * n + cellOf(sa[3 * i + 2], 2);
-    if (!cells.has(k)) cells.set(k, []);
-    cells.get(k).push(i);
-  }
-  const order = new Int32Array(V).fill(-1);
-  const taken = new Uint8Array(V);
-  for (let j = 0; j < V; j++) {
-    const cx = cellOf(pa[3 * j], 0), cy = cellOf(pa[3 * j + 1], 1), cz = cellOf(pa[3 * j + 2], 2);
-    let best = -1, bestD = Infinity;
-    for (let r = 0; r <= n; r++) {
-      // Cells of Chebyshev ring r; stop once the ring is farther than the best match.
-      const ringDist = Math.max(0, r - 1) * Math.min(...size);
-      if (best >= 0 && ringDist * ringDist > bestD) break;
-      for (let x = cx - r; x <= cx + r; x++) for (let y = cy - r; y <= cy + r; y++) for (let z = cz - r; z <= cz + r; z++) {
-        if (Math.max(Math.abs(x - cx), Math.abs(y - cy), Math.abs(z - cz)) !== r) continue;
-        if (x < 0 || y < 0 || z < 0 || x >= n || y >= n || z >= n) continue;
-        const list = cells.get((x * n + y) * n + z);
-        if (!list) continue;
-        for (const i of list) {
-          let d = 0;
-          for (let c = 0; c < 3; c++) {
-            const e = sa[3 * i + c] - pa[3 * j + c], f = sb[3 * i + c] - pb[3 * j + c];
-            d += e * e + f * f;
-          }
-          if (d < bestD) { bestD = d; best = i; }
-        }
+/** The packed file's triangle list in glTF vertex order (frame 0 of `morphpack unpack -o DIR/`). */
+async function packedTriangles(p) {
+  const out = `${p.file}.triangles.u32`;
+  return once(`tris:${out}`, async () => {
+    if (!fs.existsSync(out)) {
+      const tmpDir = `${p.file}.frames-tmp-${process.pid}/`;
+      fs.rmSync(tmpDir, { recursive: true, force: true });
+      try {
+        await run(BIN, ['unpack', p.file, '-o', tmpDir]);
+        const o = parseObj(fs.readFileSync(objFiles(tmpDir)[0], 'utf8'));
+        fs.writeFileSync(out, Buffer.from(o.triangles.buffer));
+      } finally {
+        fs.rmSync(tmpDir, { recursive: true, force: true });
       }
     }
-    if (best < 0 || taken[best]) throw new Error(`vertex correspondence: packed vertex ${j} has no free source match`);
-    taken[best] = 1;
-    order[best] = j;
-  }
-  const key = (a, b, c) => [a, b, c].sort((x, y) => x - y).join(',');
-  const packedTris = new Set();
-  const pt = packA.triangles;
-  for (let t = 0; t + 2 < pt.length; t += 3) packedTris.add(key(pt[t], pt[t + 1], pt[t + 2]));
-  const st = srcA.triangles;
-  let checked = 0;
-  for (let t = 0; t + 2 < st.length; t += 3) {
-    if (st[t] === st[t + 1] || st[t + 1] === st[t + 2] || st[t] === st[t + 2]) continue;
-    if (!packedTris.has(key(order[st[t]], order[st[t + 1]], order[st[t + 2]])))
-      throw new Error(`vertex correspondence: source triangle ${t / 3} is not a triangle of the packed file`);
-    checked++;
-  }
-  if (checked !== packedTris.size) throw new Error(`vertex correspondence: ${checked} source triangles, ${packedTris.size} packed`);
-  return order;
+    const b = fs.readFileSync(out);
+    return new Uint32Array(b.buffer, b.byteOffset, b.byteLength / 4);
+  });
+}
+
+/** Saves a body a page POSTs to /__upload?name=NAME (positions three.js computed). */
+export function saveUpload(name, body) {
+  if (!/^[A-Za-z0-9._-]{1,100}$/.test(name)) throw new Error(`bad upload name ${name}`);
+  const dir = path.join(CACHE, 'uploads');
+  fs.mkdirSync(dir, { recursive: true });
+  fs.writeFileSync(path.join(dir, name), body);
 }
 
 /**
- * The source frames of a packed frame sequence, as float32, in the packed file's glTF vertex
- * order (pack --required renumbers the vertices in the stream's order, spec A.15; the
- * correspondence is read from the triangles, which keep their order, as `morphpack eval`
- * does). Also checks the frame count against the pack.
- * Resolves to { url, vertices, frames }.
+ * `morphpack eval SOURCE CANDIDATE --json` where the candidate is the frames a page computed
+ * (uploaded as float32, frame after frame, xyz per glTF vertex of the packed file), written as
+ * OBJ frames with the packed file's triangles: eval lines the stream's vertex order up with the
+ * source by its own rule (spec A.15), so the figure is computed as eval computes its own.
+ * spec: { source, upload, args? } (args: the pack arguments).
  */
-export async function sourceFrames(spec) {
+export async function evaluatePositions(spec) {
   const p = await pack(spec);
-  if (!p.source.startsWith('seq:')) throw new Error('sourceFrames: only for frame sequences');
-  const out = `${p.file}.source.f32`;
-  const meta = `${out}.json`;
-  return once(`source:${out}`, async () => {
-    if (!fs.existsSync(meta)) {
-      const src = await sourcePath(p.source);
-      let files = objFiles(src);
-      if (p.frames) {
-        const [a, b] = p.frames.split(':').map(Number);
-        files = files.slice(a, b);
+  const src = await sourcePath(p.source);
+  const file = path.join(CACHE, 'uploads', spec.upload);
+  if (!/^[A-Za-z0-9._-]{1,100}$/.test(spec.upload) || !fs.existsSync(file)) throw new Error(`no upload ${spec.upload}`);
+  const b = fs.readFileSync(file);
+  const pos = new Float32Array(b.buffer, b.byteOffset, b.byteLength / 4);
+  const tris = await packedTriangles(p);
+  const V = p.info.meshes[0].gltfVertices;
+  const F = pos.length / (3 * V);
+  if (!Number.isInteger(F) || F < 1) throw new Error(`upload ${spec.upload}: ${pos.length} floats is not frames of ${V} vertices`);
+  const dir = `${file}.obj-${process.pid}`;
+  fs.rmSync(dir, { recursive: true, force: true });
+  fs.mkdirSync(dir, { recursive: true });
+  try {
+    let faces = '';
+    for (let t = 0; t < tris.length; t += 3) faces += `f ${tris[t] + 1} ${tris[t + 1] + 1} ${tris[t + 2] + 1}\n`;
+    for (let f = 0; f < F; f++) {
+      const lines = [];
+      for (let v = 0; v < V; v++) {
+        const o = 3 * (f * V + v);
+        lines.push(`v ${pos[o]} ${pos[o + 1]} ${pos[o + 2]}`);
       }
-      // The packed file's frames (glTF vertex order) from `morphpack unpack -o DIR/`.
-      const tmpDir = `${p.file}.frames-tmp-${process.pid}/`;
-      fs.rmSync(tmpDir, { recursive: true, force: true });
-      await run(BIN, ['unpack', p.file, '-o', tmpDir]);
-      const unpackedFiles = objFiles(tmpDir);
-      const u0 = parseObj(fs.readFileSync(unpackedFiles[0], 'utf8'));
-      const um = parseObj(fs.readFileSync(unpackedFiles[unpackedFiles.length >> 1], 'utf8'));
-      fs.rmSync(tmpDir, { recursive: true, force: true });
-      const first = parseObj(fs.readFileSync(files[0], 'utf8'));
-      const mid = parseObj(fs.readFileSync(files[files.length >> 1], 'utf8'));
-      const V = first.positions.length / 3;
-      if (V !== u0.positions.length / 3) throw new Error(`${src}: ${V} vertices, the packed file ${u0.positions.length / 3}`);
-      if (unpackedFiles.length !== files.length) throw new Error(`${src}: ${files.length} frames, the packed file ${unpackedFiles.length}`);
-      const order = vertexCorrespondence(first, mid, u0, um);
-      const data = new Float32Array(files.length * V * 3);
-      files.forEach((f, fi) => {
-        const o = parseObj(fs.readFileSync(f, 'utf8'));
-        if (o.positions.length !== 3 * V) throw new Error(`${f}: ${o.positions.length / 3} vertices, frame 0 has ${V}`);
-        const base = fi * V * 3;
-        for (let v = 0; v < V; v++) {
-          const d = base + 3 * order[v];
-          data[d] = o.positions[3 * v];
-          data[d + 1] = o.positions[3 * v + 1];
-          data[d + 2] = o.positions[3 * v + 2];
-        }
-      });
-      fs.writeFileSync(out, Buffer.from(data.buffer));
-      fs.writeFileSync(meta, JSON.stringify({ vertices: V, frames: files.length }));
+      fs.writeFileSync(path.join(dir, `${f}.obj`), lines.join('\n') + '\n' + faces);
     }
-    const m = JSON.parse(fs.readFileSync(meta, 'utf8'));
-    return { url: cacheUrl(out), vertices: m.vertices, frames: m.frames };
-  });
+    const out = await run(BIN, ['eval', src, dir, ...(p.frames ? ['--frames', p.frames] : []), '--json']);
+    return JSON.parse(out);
+  } finally {
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
 }
 
 /** A shell-built gltfpack -cc file of a frame sequence (for the benchmark), made as bench/run.py does. */
@@ -386,7 +336,7 @@ export const handlers = {
   pack,
   evaluate,
   unpack,
-  sourceFrames,
+  evaluatePositions,
   gltfpackFile,
   corpus: async () => corpus(),
   vectors: async () => vectors(),

@@ -16,7 +16,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { startServer } from '../../viewer/static-server.js';
-import { handleFixture, JS_DIR, REPO, CACHE } from './fixtures.js';
+import { handleFixture, saveUpload, JS_DIR, REPO, CACHE } from './fixtures.js';
 
 const HERE = path.dirname(fileURLToPath(import.meta.url));
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
@@ -66,6 +66,29 @@ export async function startTestServer(log) {
       '/cache/': CACHE,
     },
     routes: {
+      '/__upload': (req, res, url) => {
+        if (req.method !== 'POST') {
+          res.writeHead(405);
+          res.end();
+          return;
+        }
+        const parts = [];
+        req.on('data', (d) => parts.push(d));
+        req.on('end', () => {
+          try {
+            saveUpload(url.searchParams.get('name') || '', Buffer.concat(parts));
+            res.writeHead(204);
+          } catch (e) {
+            res.writeHead(400, { 'Content-Type': 'text/plain' });
+            res.write(e.message);
+          }
+          res.end();
+        });
+      },
+      '/favicon.ico': (req, res) => {
+        res.writeHead(204);
+        res.end();
+      },
       '/__test/page.html': (req, res) => {
         res.writeHead(200, { 'Content-Type': 'text/html; charset=utf-8', 'Cache-Control': 'no-store' });
         res.end(shellPage());
