@@ -746,6 +746,32 @@ async function instantiateEmbedded() {
   if (!wasm) install(module, await WebAssembly.instantiate(module, {}));
 }
 
+// For the tests of js/test only (not part of the API, not in the .d.ts).
+const internals = {
+  // Bytes of the wasm memory now.
+  memoryBytes: () => exportsOrThrow().memory.buffer.byteLength,
+  // Grows the memory to the most the engine gives and fills the allocator but for one free
+  // block of `keep` bytes, so that the decoder's next larger allocation fails (and traps).
+  // Returns the bytes the memory was grown by.
+  exhaustMemory(keep = 0) {
+    const x = exportsOrThrow();
+    const before = x.memory.buffer.byteLength;
+    for (let pages = 16384; pages >= 1; pages >>= 1) {
+      for (;;) {
+        try {
+          x.memory.grow(pages);
+        } catch (e) {
+          break;
+        }
+      }
+    }
+    const kept = keep > 0 ? x.malloc(keep) : 0;
+    for (let size = 1 << 24; size >= 8; size >>= 1) while (x.malloc(size) !== 0);
+    if (kept) x.free(kept);
+    return x.memory.buffer.byteLength - before;
+  },
+};
+
 export const MorphpackDecoder = {
   /** true when WebAssembly is available. */
   supported: typeof WebAssembly === 'object' && typeof WebAssembly.instantiate === 'function',
@@ -768,6 +794,7 @@ export const MorphpackDecoder = {
   decode,
   useWorkers,
   decodeAsync,
+  _internals: internals,
 };
 
 export default MorphpackDecoder;

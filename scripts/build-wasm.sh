@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds the decoder (the sources of the morphpack_decoder library, lib/CMakeLists.txt) to
-# WebAssembly with Debian's clang 14 and wasi-libc: a reactor module whose only imports are
-# none, exporting the C API of lib/include/morphpack/morphpack.h plus malloc and free.
+# Builds the decoder (the sources of the morphpack_decoder library, lib/CMakeLists.txt, plus
+# lib/wasm/allocation.cpp) to WebAssembly with Debian's clang 14 and wasi-libc: a reactor
+# module without imports, exporting the C API of lib/include/morphpack/morphpack.h plus
+# malloc and free.
 #
 # Writes (both generated, git-ignored, never edited by hand):
 #   js/morphpack_decoder.wasm      the module, for loaders that fetch it separately
@@ -39,7 +40,9 @@ exports=(
 
 out_wasm=js/morphpack_decoder.wasm
 out_js=js/morphpack_decoder_wasm.js
-inputs=(lib/CMakeLists.txt scripts/build-wasm.sh lib/include/morphpack/morphpack.h lib/src/common/*.h "${sources[@]/#/lib/}")
+# The WebAssembly-only glue: operator new that traps instead of returning null (see the file).
+shim=(lib/wasm/allocation.cpp)
+inputs=(lib/CMakeLists.txt scripts/build-wasm.sh lib/include/morphpack/morphpack.h lib/src/common/*.h "${sources[@]/#/lib/}" "${shim[@]}")
 if [ "${MORPHPACK_WASM_FORCE:-0}" != 1 ] && [ -f "$out_wasm" ] && [ -f "$out_js" ]; then
   stale=0
   for f in "${inputs[@]}"; do
@@ -60,14 +63,16 @@ trap 'rm -rf "$tmp"' EXIT
 cflags=(--target=wasm32-wasi -O2 -std=c++17 -fno-exceptions -fno-rtti -DNDEBUG
         -Wall -Wextra -Werror -Ilib/include -Ilib/src)
 objs=()
-for s in "${sources[@]}"; do
+for s in "${sources[@]/#/lib/}" "${shim[@]}"; do
   o="$tmp/$(basename "${s%.cpp}").o"
-  "$CXX" "${cflags[@]}" -c "lib/$s" -o "$o"
+  "$CXX" "${cflags[@]}" -c "$s" -o "$o"
   objs+=("$o")
 done
 
+# The stack first, below the data: an overflow runs below address 0 and traps instead of
+# overwriting the data.
 ldflags=(--target=wasm32-wasi -mexec-model=reactor -Wl,--strip-all -Wl,--gc-sections
-         -Wl,-z,stack-size=1048576 -Wl,--max-memory=4294967296)
+         -Wl,--stack-first -Wl,-z,stack-size=1048576 -Wl,--max-memory=4294967296)
 for e in "${exports[@]}"; do ldflags+=("-Wl,--export=$e"); done
 "$CXX" "${ldflags[@]}" "${objs[@]}" -o "$tmp/raw.wasm"
 
