@@ -295,11 +295,13 @@ export function checkBounds( t, gltf ) {
 
 		const box = mesh.geometry.boundingBox;
 		const size = box.getSize( new Vector3() ).length();
-		// Honest: the box is the hull of the frames (the keyframes are the codec frames).
+		// Honest: the box is the hull of the frames (the keyframes are the codec frames), widened
+		// by at most section 10's tolerance on each side.
+		const slack = 1e-5 * size + 2 * tolerance( Math.max( ...lo[ m ].map( Math.abs ), ...hi[ m ].map( Math.abs ) ) );
 		for ( let a = 0; a < 3; a ++ ) {
 
-			t.assert.ok( Math.abs( box.min.getComponent( a ) - lo[ m ][ a ] ) <= 1e-5 * size, `mesh ${mesh.name}: box min[${a}] ${box.min.getComponent( a )}, frames ${lo[ m ][ a ]}` );
-			t.assert.ok( Math.abs( box.max.getComponent( a ) - hi[ m ][ a ] ) <= 1e-5 * size, `mesh ${mesh.name}: box max[${a}] ${box.max.getComponent( a )}, frames ${hi[ m ][ a ]}` );
+			t.assert.ok( Math.abs( box.min.getComponent( a ) - lo[ m ][ a ] ) <= slack, `mesh ${mesh.name}: box min[${a}] ${box.min.getComponent( a )}, frames ${lo[ m ][ a ]}` );
+			t.assert.ok( Math.abs( box.max.getComponent( a ) - hi[ m ][ a ] ) <= slack, `mesh ${mesh.name}: box max[${a}] ${box.max.getComponent( a )}, frames ${hi[ m ][ a ]}` );
 
 		}
 
