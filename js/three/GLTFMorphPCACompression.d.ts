@@ -87,6 +87,12 @@ export interface GLTFMorphPCACompressionOptions {
 	 * 'static': the rest normals as stored.
 	 */
 	normals?: 'auto' | 'recompute' | 'static';
+	/**
+	 * Where transport takes the rotation of each normal from: 'split' (default), the smooth normals
+	 * over the primitive's own triangles (hard edges kept); 'welded', over the codec's welded
+	 * vertices (measured worse on hard edges, spec 12.4).
+	 */
+	normalTopology?: 'split' | 'welded';
 	/** Also check R1, R2, R22, R23 and core data (GLB length, accessor ranges). Default false. */
 	validate?: boolean;
 	/**

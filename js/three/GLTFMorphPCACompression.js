@@ -769,7 +769,9 @@ export class GLTFMorphPCACompression {
 
 		const v = st.x.views[ i ];
 		const bv = this.parser.json.bufferViews[ v ];
-		const buffer = await untilAborted( this.parser.getDependency( 'bufferView', v ), [ this._signal, st.abort.signal ] );
+		const pending = this.parser.getDependency( 'bufferView', v );
+		// Only streamed bytes can be waited for long enough to abort.
+		const buffer = await ( this.streams.size ? untilAborted( pending, [ this._signal, st.abort.signal ] ) : pending );
 		if ( buffer.byteLength !== bv.byteLength ) {
 
 			throw ruleError( CODES.SECTION_VIEW_INVALID, `${st.x.ptr}/sections/${st.x.viewNames[ i ]}`, `bufferViews[${v}] has ${buffer.byteLength} of its ${bv.byteLength} bytes` );
