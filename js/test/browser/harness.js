@@ -3,7 +3,7 @@
 // reports the result through the functions run.js exposes (window.__mpReport, __mpFixture).
 //
 // options: { timeout: ms (default 60000), expectErrors: true (page errors and console errors
-// do not fail the test) }. A test skips itself with `skip(reason)`.
+// do not fail the test), allowConsole: [RegExp] (console errors matching one do not) }. A test skips itself with `skip(reason)`.
 
 const registry = [];
 
@@ -107,7 +107,7 @@ export async function runFromQuery(params) {
   if (params.get('list')) {
     await window.__mpReport(JSON.stringify({
       status: 'list',
-      tests: registry.map((t) => ({ name: t.name, timeout: t.options.timeout || 60000, expectErrors: !!t.options.expectErrors })),
+      tests: registry.map((t) => ({ name: t.name, timeout: t.options.timeout || 60000, expectErrors: !!t.options.expectErrors, allowConsole: (t.options.allowConsole || []).map((r) => r.source) })),
     }));
     return;
   }

@@ -232,6 +232,8 @@ async function main() {
           if (filters.length && !filters.some((f) => full.includes(f))) continue;
           const r = await runPage(context, server.origin, moduleUrl, t.name, t.timeout * scale, verbose);
           let { status, message } = r.report;
+          const allowed = (t.allowConsole || []).map((x) => new RegExp(x));
+          r.errors = r.errors.filter((e) => !(e.startsWith('console error: ') && allowed.some((re) => re.test(e))));
           if (status === 'pass' && r.errors.length && !t.expectErrors) {
             status = 'fail';
             message = r.errors.join('\n');
