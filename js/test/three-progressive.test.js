@@ -5,7 +5,7 @@
 import { test } from 'node:test';
 import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
-import { GLTFMorphPCACompression, RULE_CODES } from 'morphpack/three';
+import { GLTFMorphPCACompression, RULE_CODES, fetchGLBPrefix } from 'morphpack/three';
 import { arrayBufferOf, cached, haveCli, load, meshesOf, positionsAt, clipTimes, kgError, maxDifference, tolerance, sampleIndices } from './fixtures-three/support.js';
 
 const skip = haveCli ? false : 'needs the native morphpack CLI (build/gltf-tools/morphpack)';
@@ -225,5 +225,31 @@ test( 'progressive over a server without Range support: the whole .bin in one re
 	const { gltf, plugin } = await load( readFileSync( f.gltf, 'utf8' ), { path: 'http://127.0.0.1/assets/', options: { progressive: { fetch: fetch200 } } } );
 	await plugin.complete;
 	t.assert.strictEqual( GLTFMorphPCACompression.getInfo( meshesOf( gltf.scene )[ 0 ] ).levelsRefined, LEVELS );
+
+} );
+
+test( 'progressive over a .glb: its JSON by range requests, then the BIN chunk streamed', { skip }, async ( t ) => {
+
+	const src = cached( 'blob-p.glb', [ 'sample', '--frames', '30', '--resolution', '16' ] );
+	const file = cached( 'blob-progressive.glb', [ 'pack', src, '--required', '--levels', String( LEVELS ) ] );
+	const glb = new Uint8Array( readFileSync( file ) );
+	const jsonLength = new DataView( glb.buffer, glb.byteOffset ).getUint32( 12, true );
+	const json = JSON.parse( new TextDecoder().decode( glb.subarray( 20, 20 + jsonLength ) ) );
+	const binStart = 20 + jsonLength + 8;
+	const { start, ends } = levelRange( json );
+	const gate = gatedFetch( glb, binStart + start, binStart + ends[ ends.length - 1 ] );
+	const url = 'http://127.0.0.1/assets/blob.glb';
+	const prefix = await fetchGLBPrefix( url, { fetch: gate.fetch } );
+	t.assert.strictEqual( prefix.byteLength, 20 + jsonLength );
+	const { gltf, plugin } = await load( prefix, { path: 'http://127.0.0.1/assets/', options: { progressive: { url, fetch: gate.fetch } } } );
+	const mesh = meshesOf( gltf.scene )[ 0 ];
+	t.assert.strictEqual( GLTFMorphPCACompression.getInfo( mesh ).levelsRefined, 0 );
+	t.assert.ok( gate.requests.slice( 2 ).every( ( r ) => r[ 1 ] >= binStart ), 'only BIN chunk bytes after the JSON' );
+	gate.release( binStart + ends[ ends.length - 1 ] );
+	await plugin.complete;
+	const { gltf: full } = await load( glb.buffer.slice( glb.byteOffset, glb.byteOffset + glb.byteLength ) );
+	const times = clipTimes( full.animations[ 0 ] );
+	const a = positionsAt( gltf, 0, times ), b = positionsAt( full, 0, times );
+	a.forEach( ( s, i ) => t.assert.deepStrictEqual( Array.from( s.meshes[ 0 ] ), Array.from( b[ i ].meshes[ 0 ] ) ) );
 
 } );

@@ -144,6 +144,12 @@ export declare class GLTFMorphPCACompression implements GLTFLoaderPlugin {
 	static getInfo( object: Object3D ): MorphPCAInfo | null;
 }
 
+/**
+ * The 12-byte header and JSON chunk of a .glb by range requests: parse them with
+ * GLTFLoader.parse and options.progressive = { url } to stream the BIN chunk.
+ */
+export declare function fetchGLBPrefix( url: string, init?: { fetch?: typeof fetch; signal?: AbortSignal } ): Promise<ArrayBuffer>;
+
 /** The morph target limit of a renderer (min of array-texture layers and vertex uniforms - 64). */
 export declare function morphTargetLimit( renderer: WebGLRenderer ): number | undefined;
 

@@ -219,6 +219,41 @@ class StreamedBuffer {
 
 }
 
+/**
+ * The first bytes of a .glb, its 12-byte header and JSON chunk, by two range requests: what
+ * GLTFLoader.parse needs to start a progressive load of the BIN chunk (options.progressive.url).
+ * Resolves an ArrayBuffer (a GLB of the JSON chunk alone: its header's length is its own).
+ */
+export async function fetchGLBPrefix( url, { fetch: fetchImpl = globalThis.fetch.bind( globalThis ), signal } = {} ) {
+
+	const get = async ( from, to ) => {
+
+		const r = await fetchImpl( url, { headers: { Range: `bytes=${from}-${to - 1}` }, signal } );
+		if ( ! r.ok ) throw new Error( `${url}: HTTP ${r.status}` );
+		const b = new Uint8Array( await r.arrayBuffer() );
+		// A server without Range support sends everything.
+		return r.status === 206 ? b : b.subarray( from, to );
+
+	};
+
+	const head = await get( 0, 20 );
+	const dv = new DataView( head.buffer, head.byteOffset, head.byteLength );
+	if ( head.length < 20 || dv.getUint32( 0, true ) !== 0x46546C67 || dv.getUint32( 16, true ) !== 0x4E4F534A ) {
+
+		throw ruleError( CODES.FILE_INVALID, '', `${url}: not a .glb with a JSON chunk first` );
+
+	}
+
+	const jsonLength = dv.getUint32( 12, true );
+	const out = new Uint8Array( 20 + jsonLength );
+	out.set( head );
+	out.set( await get( 20, 20 + jsonLength ), 20 );
+	// The prefix's own length in the header, which GLTFLoader reads chunks up to.
+	new DataView( out.buffer ).setUint32( 8, out.length, true );
+	return out.buffer;
+
+}
+
 // ---------------------------------------------------------------------------------------------
 // Decoded data of one stream (a snapshot after COARSE or a LEVEL) and what is computed from it.
 
@@ -888,7 +923,6 @@ export class GLTFMorphPCACompression {
 			if ( ! conn ) st.triangles = triangles;
 			st.levelsRefined = progressive ? 0 : x.n;
 			this._snapshot( st, stream );
-			if ( this.options.validate ) this._pendingValidate = true;
 			coarse.a();
 			if ( ! progressive ) {
 
