@@ -1,5 +1,5 @@
 // Types of morphpack/three: the GLTFLoader plugin of EXT_morph_pca_compression.
-import type { Object3D, WebGLRenderer } from 'three';
+import type { AnimationClip, Group, Mesh, Object3D, SkinnedMesh, WebGLRenderer } from 'three';
 import type { GLTFLoaderPlugin, GLTFParser, GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 
 export declare const EXTENSION_NAME: 'EXT_morph_pca_compression';
@@ -133,8 +133,8 @@ export declare class GLTFMorphPCACompression implements GLTFLoaderPlugin {
 	beforeRoot(): Promise<void>;
 	afterRoot( result: GLTF ): Promise<void>;
 	loadBufferView( index: number ): Promise<ArrayBuffer> | null;
-	loadMesh( meshIndex: number ): Promise<Object3D> | null;
-	loadAnimation( animationIndex: number ): Promise<unknown> | null;
+	loadMesh( meshIndex: number ): Promise<Group | Mesh | SkinnedMesh> | null;
+	loadAnimation( animationIndex: number ): Promise<AnimationClip> | null;
 	/**
 	 * Evaluates the CPU-path meshes under root for their current morphTargetInfluences (rendering
 	 * does it by itself); returns how many were updated.

@@ -1381,7 +1381,7 @@ function updatePrimitive( ps, object ) {
 	if ( ! cp || ! st.codecInfluences || st.codecInfluences.some( ( v, t ) => v !== w[ t ] ) ) {
 
 		cp = st.codecPositions || ( st.codecPositions = new Float32Array( 3 * V ) );
-		st.codecInfluences = Float32Array.from( w.slice( 0, T ) );
+		st.codecInfluences = Float64Array.from( w.slice( 0, T ) );
 		const q = st.q, p0 = st.p0;
 		const wm0 = w[ 3 * K ], wm1 = w[ 3 * K + 1 ], wm2 = w[ 3 * K + 2 ];
 		const wx = new Float64Array( K ), wy = new Float64Array( K ), wz = new Float64Array( K );
@@ -1471,7 +1471,7 @@ function updatePrimitive( ps, object ) {
 
 	}
 
-	ps.lastInfluences = Float32Array.from( w.slice( 0, T ) );
+	ps.lastInfluences = Float64Array.from( w.slice( 0, T ) );
 	ps.lastObject = object;
 
 }
