@@ -397,7 +397,7 @@ export function transportNormals( rest, map, n0, n1, out ) {
 		const bx = n1[ c ], by = n1[ c + 1 ], bz = n1[ c + 2 ];
 		const x = rest[ 3 * i ], y = rest[ 3 * i + 1 ], z = rest[ 3 * i + 2 ];
 		const d = ax * bx + ay * by + az * bz;
-		if ( ax === 0 && ay === 0 && az === 0 ) {
+		if ( ( ax === 0 && ay === 0 && az === 0 ) || ( bx === 0 && by === 0 && bz === 0 ) ) {
 
 			out[ 3 * i ] = x; out[ 3 * i + 1 ] = y; out[ 3 * i + 2 ] = z;
 			continue;
