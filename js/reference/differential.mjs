@@ -130,7 +130,11 @@ for (const file of files) {
           new DataView(u8.buffer).setUint32(start + S - 4, c, true);
           const path = join(dir, 'v.glb');
           writeFileSync(path, u8);
-          const ref = referenceVerdict(u8), nat = nativeVerdict(path);
+          const t0 = performance.now();
+          const ref = referenceVerdict(u8);
+          const ms = performance.now() - t0, heap = process.memoryUsage().heapUsed / 1e6;
+          if (ms > 3000 || heap > 500) console.log(`COST ${file} meshes[${mi}].${name} byte ${o} ^ 0x${mask.toString(16)}: ${ms.toFixed(0)} ms, heap ${heap.toFixed(0)} MB`);
+          const nat = nativeVerdict(path);
           totals.variants++;
           const where = `${file} meshes[${mi}].${name} byte ${o} ^ 0x${mask.toString(16)}`;
           if (nat.valid === null) { totals.notDecoded++; continue; }

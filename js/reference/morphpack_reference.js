@@ -506,6 +506,9 @@ function decodeConnectivity(payload, V, T) {
     closeGate(g);
     let repeat = 0;
     while (count < T) {
+      // 4.1 tests the failure once per gate; testing it per triangle rejects the same streams
+      // (C-6) and bounds the work a failed payload can cause.
+      if (rc.failed) failC('C-6', `range decoder failed (${rc.failRule})`);
       // Candidates and shape (4.2): slot gates and vertices; -1 when the gate is absent.
       const sg = [outHead[b], inHead[a], -1, -1];
       sg[2] = sg[0] >= 0 ? outNext[sg[0]] : -1;
