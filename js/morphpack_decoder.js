@@ -581,31 +581,47 @@ function decode(header, sections, triangles = null) {
 
 // ---------------------------------------------------------------------------------------
 // Workers.
+//
+// A pool of `size` workers, each sent the compiled module once. A job goes to the worker with
+// the fewest jobs. A worker that stops (an error event, an exit) rejects its jobs with
+// MPK_ERROR_WORKER and is replaced; after three workers in a row stop before answering
+// anything, no more are started and decodeAsync rejects instead of waiting.
+
+const MAX_FAILED_STARTS = 3;
 
 const pool = {
   size: 0,
-  workers: [], // { worker, jobs: Map, ready: Promise, dead }
+  workers: [], // { worker, jobs: Map(id -> { resolve, reject }), dead, node, answered }
+  pending: 0, // workers being started
+  failures: 0, // workers in a row that stopped before answering
+  lastFailure: '',
   nextId: 1,
-  starting: null,
+  waiters: [], // resolve functions of decodeAsync calls waiting for a worker
 };
 
 const isNode =
-  typeof process === 'object' && process !== null && typeof process.versions === 'object' && !!process.versions.node &&
-  typeof window === 'undefined';
+  typeof process === 'object' && process !== null && typeof process.versions === 'object' &&
+  !!process.versions.node && typeof window === 'undefined';
+
+function notifyWaiters() {
+  const w = pool.waiters;
+  pool.waiters = [];
+  for (const resolve of w) resolve();
+}
 
 async function spawn() {
   await MorphpackDecoder.ready;
   const module = wasm.module;
   const url = MorphpackDecoder.workerUrl || new URL('./morphpack_worker.js', import.meta.url);
-  const entry = { worker: null, jobs: new Map(), dead: false, node: isNode };
+  const entry = { worker: null, jobs: new Map(), dead: false, node: isNode, answered: 0 };
   if (isNode) {
     const { Worker } = await import('node:worker_threads');
     const w = new Worker(url, { type: 'module' });
     entry.worker = w;
     w.on('message', (m) => onWorkerMessage(entry, m));
-    w.on('error', (e) => onWorkerDeath(entry, e && e.message ? e.message : String(e)));
-    w.on('exit', (c) => onWorkerDeath(entry, `exited with code ${c}`));
-    w.unref();
+    w.on('error', (e) => onWorkerDeath(entry, (e && e.message) || String(e)));
+    w.on('exit', (c) => onWorkerDeath(entry, `it exited with code ${c}`));
+    w.unref(); // an idle worker does not keep Node running (ref() while it has jobs)
   } else {
     let w;
     try {
@@ -619,7 +635,7 @@ async function spawn() {
     w.onmessage = (ev) => onWorkerMessage(entry, ev.data);
     w.onerror = (ev) => {
       if (ev && ev.preventDefault) ev.preventDefault();
-      onWorkerDeath(entry, (ev && ev.message) || 'worker error');
+      onWorkerDeath(entry, (ev && ev.message) || 'the worker failed (its script did not load, or threw)');
     };
     w.onmessageerror = () => onWorkerDeath(entry, 'a message could not be read');
   }
@@ -628,75 +644,76 @@ async function spawn() {
   return entry;
 }
 
+function startWorker() {
+  pool.pending++;
+  spawn().then(
+    (entry) => {
+      pool.pending--;
+      if (pool.workers.length >= pool.size) {
+        entry.dead = true;
+        entry.worker.terminate();
+      } else {
+        pool.workers.push(entry);
+      }
+      notifyWaiters();
+    },
+    (e) => {
+      pool.pending--;
+      pool.failures++;
+      pool.lastFailure = (e && e.message) || String(e);
+      notifyWaiters();
+    },
+  );
+}
+
 function onWorkerMessage(entry, m) {
   const job = entry.jobs.get(m.id);
   if (!job) return;
   entry.jobs.delete(m.id);
+  entry.answered++;
+  pool.failures = 0;
   if (entry.node && entry.jobs.size === 0) entry.worker.unref();
-  if (m.error) {
-    const e = new MorphpackError(m.error.code, m.error.detail, m.error.section);
-    job.reject(e);
-  } else {
-    job.resolve(m.result);
-  }
+  if (m.error) job.reject(new MorphpackError(m.error.code, m.error.detail, m.error.section));
+  else job.resolve(m.result);
 }
 
-function onWorkerDeath(entry, why) {
+function onWorkerDeath(entry, why, replace = true) {
   if (entry.dead) return;
   entry.dead = true;
   for (const job of entry.jobs.values()) job.reject(new MorphpackError(-100, `the decoding worker stopped: ${why}`));
   entry.jobs.clear();
-  const i = pool.workers.indexOf(entry);
-  if (i >= 0) {
-    // Replace it so the pool keeps its size.
-    pool.workers.splice(i, 1);
-    if (pool.workers.length + pendingSpawns < pool.size) startWorkers(1);
-  }
   try {
     entry.worker.terminate();
   } catch (e) {
     // already gone
   }
-}
-
-let pendingSpawns = 0;
-
-function startWorkers(n) {
-  for (let i = 0; i < n; i++) {
-    pendingSpawns++;
-    const p = spawn().then(
-      (entry) => {
-        pendingSpawns--;
-        if (pool.workers.length >= pool.size) {
-          entry.dead = true;
-          entry.worker.terminate();
-        } else {
-          pool.workers.push(entry);
-        }
-      },
-      (e) => {
-        pendingSpawns--;
-        throw e;
-      },
-    );
-    pool.starting = Promise.all([pool.starting, p]).then(() => undefined);
+  const i = pool.workers.indexOf(entry);
+  if (i >= 0) pool.workers.splice(i, 1);
+  if (!replace) return;
+  if (entry.answered === 0) {
+    pool.failures++;
+    pool.lastFailure = why;
   }
+  if (pool.failures < MAX_FAILED_STARTS && pool.workers.length + pool.pending < pool.size) startWorker();
+  notifyWaiters();
 }
 
 function useWorkers(n) {
   if (!Number.isInteger(n) || n < 0) throw new TypeError('morphpack: useWorkers takes a count >= 0');
   pool.size = n;
-  while (pool.workers.length > n) {
-    const entry = pool.workers.pop();
-    onWorkerDeath(entry, 'useWorkers stopped it');
-  }
-  const missing = n - pool.workers.length - pendingSpawns;
-  pool.starting = Promise.resolve();
-  if (missing > 0) startWorkers(missing);
-  return pool.starting;
+  pool.failures = 0;
+  while (pool.workers.length > n) onWorkerDeath(pool.workers[pool.workers.length - 1], 'useWorkers stopped it', false);
+  for (let i = pool.workers.length + pool.pending; i < n; i++) startWorker();
+  notifyWaiters();
+  // Resolves when the workers asked for are running (or could not be started).
+  return new Promise(function wait(resolve) {
+    if (pool.pending === 0) resolve();
+    else pool.waiters.push(() => wait(resolve));
+  });
 }
 
 async function decodeAsync(header, sections, triangles = null) {
+  if (!Array.isArray(sections)) throw new TypeError('morphpack: sections must be an array of byte arrays');
   if (pool.size === 0) {
     await MorphpackDecoder.ready;
     return decode(header, sections, triangles);
@@ -704,27 +721,30 @@ async function decodeAsync(header, sections, triangles = null) {
   // Copies: the caller keeps its buffers.
   const msg = {
     type: 'decode',
+    id: pool.nextId++,
     header: toBytes(header, 'HEADER section').slice(),
-    sections: Array.from(sections, (s) => toBytes(s).slice()),
+    sections: sections.map((s) => toBytes(s).slice()),
     triangles: triangles == null ? null : Uint32Array.from(triangles),
   };
-  while (pool.workers.length === 0) {
+  for (;;) {
+    if (pool.workers.length > 0) break;
     if (pool.size === 0) return decodeAsync(header, sections, triangles);
-    await pool.starting;
+    if (pool.pending === 0) {
+      throw new MorphpackError(-100, `no decoding worker could be started: ${pool.lastFailure || 'unknown'}`);
+    }
+    await new Promise((resolve) => pool.waiters.push(resolve));
   }
   let entry = pool.workers[0];
   for (const w of pool.workers) if (w.jobs.size < entry.jobs.size) entry = w;
-  const id = pool.nextId++;
-  msg.id = id;
   const transfer = [msg.header.buffer, ...msg.sections.map((s) => s.buffer)];
   if (msg.triangles) transfer.push(msg.triangles.buffer);
   return new Promise((resolve, reject) => {
-    entry.jobs.set(id, { resolve, reject });
+    entry.jobs.set(msg.id, { resolve, reject });
     if (entry.node) entry.worker.ref();
     try {
       entry.worker.postMessage(msg, transfer);
     } catch (e) {
-      entry.jobs.delete(id);
+      entry.jobs.delete(msg.id);
       reject(e);
     }
   });

@@ -267,3 +267,55 @@ test('decodeAsync in workers: the right rejection for damaged input, then the ne
     await MorphpackDecoder.useWorkers(0);
   }
 });
+
+test('a worker that stops rejects its jobs with MPK_ERROR_WORKER; the pool never hangs and recovers', async () => {
+  const c = parseContainer(vectors[0].mpk);
+  const saved = MorphpackDecoder.workerUrl;
+  try {
+    MorphpackDecoder.workerUrl = new URL('./helpers/stopping_worker.js', import.meta.url);
+    await MorphpackDecoder.useWorkers(1);
+    await assert.rejects(MorphpackDecoder.decodeAsync(c.sections[0], c.sections.slice(1), c.triangles),
+      (e) => e instanceof MorphpackError && e.code === R.MPK_ERROR_WORKER && /code 7/.test(e.message));
+    // Replacements stop too; after three in a row the pool gives up and says so, not hanging.
+    for (let i = 0; i < 4; i++) {
+      await assert.rejects(MorphpackDecoder.decodeAsync(c.sections[0], c.sections.slice(1), c.triangles),
+        (e) => e instanceof MorphpackError && e.code === R.MPK_ERROR_WORKER);
+    }
+    // A script that does not load at all.
+    MorphpackDecoder.workerUrl = new URL('./helpers/no-such-worker.js', import.meta.url);
+    await MorphpackDecoder.useWorkers(0);
+    await MorphpackDecoder.useWorkers(1);
+    await assert.rejects(MorphpackDecoder.decodeAsync(c.sections[0], c.sections.slice(1), c.triangles),
+      (e) => e instanceof MorphpackError && e.code === R.MPK_ERROR_WORKER);
+    // The real worker again.
+    MorphpackDecoder.workerUrl = saved;
+    await MorphpackDecoder.useWorkers(0);
+    await MorphpackDecoder.useWorkers(1);
+    const r = await MorphpackDecoder.decodeAsync(c.sections[0], c.sections.slice(1), c.triangles);
+    assert.deepEqual(r.quantized, vectors[0].quantized);
+  } finally {
+    MorphpackDecoder.workerUrl = saved;
+    await MorphpackDecoder.useWorkers(0);
+  }
+});
+
+test('the memory bound of a header is above what each vector really takes', async () => {
+  const { readFileSync } = await import('node:fs');
+  const wasm = readFileSync(new URL('../morphpack_decoder.wasm', import.meta.url));
+  try {
+    for (const v of vectors) {
+      await MorphpackDecoder.instantiate(wasm); // a fresh heap: its growth is the stream's peak
+      const before = MorphpackDecoder._internals.memoryBytes();
+      const s = MorphpackDecoder.decodeContainer(v.mpk);
+      s.getBasis();
+      s.getCoefficients();
+      s.getPositions(0);
+      s.getTriangles();
+      const used = MorphpackDecoder._internals.memoryBytes() - before;
+      assert.ok(used < MorphpackDecoder.estimateMemory(s.info), `${v.name}: ${used} bytes`);
+      s.dispose();
+    }
+  } finally {
+    await MorphpackDecoder.instantiate(wasm);
+  }
+});
