@@ -207,7 +207,8 @@ function readInfo(x, p) {
 //   + 44 F K + 64 F  (the quantized and dequantized basis, the output copy)
 //   + 320 T + 192 V + 1 MiB  (triangles, the decimation mesh and its incidence lists,
 //            level records, a CONNECTIVITY section's decode, per-call scratch)
-// (coefficients of the terms measured on the shared data; docs/web.md). A stream above
+// (checked against the heap streams of the shared data really take: docs/web.md, and the
+// test of js/test/decoder-robustness.test.js). A stream above
 // `memoryLimit` is refused with MPK_ERROR_LIMIT; one that would take the streams alive
 // together above it, with MPK_ERROR_MEMORY.
 
