@@ -3,7 +3,7 @@
 // no-decoder behaviours. Needs the native CLI (build/gltf-tools/morphpack) to make the files.
 import { test } from 'node:test';
 import { readFileSync } from 'node:fs';
-import { Vector3 } from 'three';
+import { AnimationMixer, Vector3 } from 'three';
 import { MorphpackDecoder } from 'morphpack';
 import { GLTFMorphPCACompression, RULE_CODES, transportNormals } from 'morphpack/three';
 import { arrayBufferOf, cached, checkBounds, comparePlayback, haveCli, load, meshesOf, positionsAt, clipTimes } from './fixtures-three/support.js';
@@ -218,7 +218,15 @@ test( 'a mesh used by two nodes: both instances play', { skip }, async ( t ) => 
 	const times = clipTimes( gltf.animations[ 0 ] );
 	const p = positionsAt( gltf, 0, [ times[ 7 ] ] )[ 0 ].meshes;
 	t.assert.deepStrictEqual( Array.from( p[ 0 ] ), Array.from( p[ 1 ] ) );
-	t.assert.ok( typeof meshes[ 1 ].onBeforeRender === 'function' && meshes[ 1 ].onBeforeRender.__morphpack, 'the clone is driven too' );
+	t.assert.ok( meshes[ 1 ].updateMatrixWorld.__morphpack, 'the clone is driven too' );
+	// As the renderer does before it uploads attributes: the matrices update evaluates the frame.
+	const mixer = new AnimationMixer( gltf.scene );
+	mixer.clipAction( gltf.animations[ 0 ] ).play();
+	mixer.setTime( times[ 9 ] );
+	gltf.scene.updateMatrixWorld();
+	const q = meshes[ 0 ].geometry.attributes.position.array.slice();
+	const expected = positionsAt( gltf, 0, [ times[ 9 ] ] )[ 0 ].meshes[ 0 ];
+	t.assert.ok( q.every( ( v, i ) => Math.abs( v - expected[ i ] ) < 1e-6 ), 'scene.updateMatrixWorld() evaluates the current frame' );
 
 } );
 

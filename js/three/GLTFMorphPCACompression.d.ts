@@ -73,10 +73,14 @@ export interface MorphPCARefineEvent {
 export interface GLTFMorphPCACompressionOptions {
 	/**
 	 * 'morph': three.js GPU morph targets (3K + 3 array-texture layers); 'cpu': positions (and
-	 * normals) evaluated on the CPU before each render; 'auto' (default): 'morph' when 3K + 3 fits
-	 * the morph target limit and no normals need recomputing, else 'cpu'.
+	 * normals) evaluated on the CPU when the scene's matrices update (before the renderer uploads
+	 * attributes); 'auto' (default): 'morph' when 3K + 3 fits
+	 * the morph target limit and no normals need recomputing, else 'cpu'. 'shader' (opt-in): the
+	 * PCA evaluated in the vertex shader from a float coefficient texture (K / 4 texel fetches per
+	 * vertex, 3 ceil(K / 4) + 1 uniform vectors of weights), stored normals; the object's materials
+	 * are replaced by patched copies, and getVertexPosition gives frame 0.
 	 */
-	path?: 'auto' | 'morph' | 'cpu';
+	path?: 'auto' | 'morph' | 'cpu' | 'shader';
 	/** The morph target limit of the device; default: from options.renderer, else 256. */
 	maxMorphTargets?: number;
 	/** A WebGLRenderer whose limits (MAX_ARRAY_TEXTURE_LAYERS, vertex uniforms) set maxMorphTargets. */
@@ -109,7 +113,7 @@ export interface GLTFMorphPCACompressionOptions {
 }
 
 export interface MorphPCAInfo {
-	path: 'morph' | 'cpu';
+	path: 'morph' | 'cpu' | 'shader';
 	normals: 'transport' | 'static';
 	levelsRefined: number;
 	levelCount: number;

@@ -12,15 +12,16 @@
 // are the ones GLTFLoader makes of the unpacked file. Then, per primitive, one of two paths:
 //   'morph': three.js's own GPU morph targets (3K + 3 array-texture layers);
 //   'cpu':   no morph targets on the geometry; the positions (and normals) of the current
-//            morphTargetInfluences are evaluated on the CPU into the position attribute before
-//            each render (Object3D.onBeforeRender), or by GLTFMorphPCACompression.update(root).
+//            morphTargetInfluences are evaluated on the CPU into the position attribute when the
+//            renderer updates the scene's matrices (Object3D.updateMatrixWorld, before it uploads
+//            attributes), or by GLTFMorphPCACompression.update(root).
 // The mixer drives mesh.morphTargetInfluences in both. Bounds come from every decoded frame.
 //
 // Hooks used: beforeRoot, loadBufferView, loadMesh, loadAnimation, afterRoot (public plugin
 // hooks); parser methods used: getDependency, loadMesh, loadAnimation (the defaults, as
 // three's own GLTFMeshGpuInstancing calls parser.createNodeMesh).
 
-import { Box3, BufferAttribute, BufferGeometry, Sphere, Vector3 } from 'three';
+import { Box3, BufferAttribute, BufferGeometry, DataTexture, FloatType, MeshDepthMaterial, MeshDistanceMaterial, NearestFilter, RGBADepthPacking, RGBAFormat, Sphere, Vector3 } from 'three';
 import * as R from './rules.js';
 
 export { RULE_CODES, MorphPCARuleError, EXTENSION_NAME } from './rules.js';
@@ -1015,9 +1016,22 @@ export class GLTFMorphPCACompression {
 			}
 
 			const path = this.options.path;
-			if ( path === 'morph' || path === 'cpu' ) ps.path = path;
+			if ( path === 'morph' || path === 'cpu' || path === 'shader' ) ps.path = path;
 			else ps.path = T <= limit && ! ps.normals ? 'morph' : 'cpu';
-			if ( ps.path === 'cpu' ) mesh.geometry.morphAttributes = {};
+			if ( ps.path !== 'morph' ) mesh.geometry.morphAttributes = {};
+			if ( ps.path === 'shader' ) {
+
+				// The shader evaluates positions only: the stored normals.
+				ps.normals = false;
+				ps.restNormals = null;
+				const S = Math.ceil( st.x.K / 4 );
+				const N = ps.map.length;
+				const width = Math.max( 1, Math.min( 4096, N * S ) );
+				const height = Math.max( 1, Math.ceil( N * S / width ) );
+				ps.shader = { S, width, texture: new DataTexture( new Float32Array( 4 * width * height ), width, height, RGBAFormat, FloatType ) };
+				ps.shader.texture.minFilter = ps.shader.texture.magFilter = NearestFilter;
+
+			}
 			geometryStates.set( mesh.geometry, ps );
 			st.prims.push( ps );
 			st.meshes.add( mesh );
@@ -1039,17 +1053,90 @@ export class GLTFMorphPCACompression {
 
 	_hookObject( ps, object ) {
 
-		if ( ps.path !== 'cpu' || object.onBeforeRender.__morphpack ) return;
-		const previous = object.onBeforeRender;
-		const hook = function ( renderer, scene, camera, geometry, material, group ) {
+		if ( ps.path === 'shader' ) return this._hookShader( ps, object );
+		if ( ps.path !== 'cpu' || object.updateMatrixWorld.__morphpack ) return;
+		// WebGLRenderer uploads changed attributes while it projects the scene, after
+		// scene.updateMatrixWorld() and before any onBeforeRender: positions written in
+		// onBeforeRender would be drawn one frame late. So the evaluation runs with the matrices.
+		const previous = object.updateMatrixWorld;
+		const hook = function ( force ) {
 
+			previous.call( this, force );
 			const state = geometryStates.get( this.geometry );
-			if ( state ) updatePrimitive( state, this );
-			return previous.call( this, renderer, scene, camera, geometry, material, group );
+			if ( state && state.path === 'cpu' ) updatePrimitive( state, this );
 
 		};
 		hook.__morphpack = true;
-		object.onBeforeRender = hook;
+		object.updateMatrixWorld = hook;
+
+	}
+
+	// The shader path: the object's own copies of its materials, whose vertex shader adds
+	// sum_k q_k (w_3k, w_3k+1, w_3k+2) + (w_3K, ..) to the frame-0 position, q from a float
+	// texture (4 coefficients a texel), the weights in a uniform array re-ordered per axis.
+	_hookShader( ps, object ) {
+
+		if ( object.userData.__morphpackShader === ps ) return;
+		const { S, width, texture } = ps.shader;
+		const K = ps.mesh.x.K;
+		const weights = new Float32Array( 4 * ( 3 * S + 1 ) );
+		const uniforms = { mpCoefficients: { value: texture }, mpWeights: { value: weights } };
+		const declarations = `
+uniform highp sampler2D mpCoefficients;
+uniform vec4 mpWeights[ ${3 * S + 1} ];
+vec3 mpOffset() {
+	vec3 o = mpWeights[ ${3 * S} ].xyz;
+	int base = gl_VertexID * ${S};
+	for ( int j = 0; j < ${S}; j ++ ) {
+		int t = base + j;
+		vec4 c = texelFetch( mpCoefficients, ivec2( t % ${width}, t / ${width} ), 0 );
+		o += vec3( dot( c, mpWeights[ j ] ), dot( c, mpWeights[ ${S} + j ] ), dot( c, mpWeights[ ${2 * S} + j ] ) );
+	}
+	return o;
+}
+`;
+		const patch = ( material ) => {
+
+			const m = material.clone();
+			const previous = m.onBeforeCompile;
+			m.onBeforeCompile = ( shader, renderer ) => {
+
+				previous.call( m, shader, renderer );
+				Object.assign( shader.uniforms, uniforms );
+				shader.vertexShader = shader.vertexShader
+					.replace( '#include <common>', '#include <common>\n' + declarations )
+					.replace( '#include <begin_vertex>', '#include <begin_vertex>\n\ttransformed += mpOffset();' );
+
+			};
+
+			const key = m.customProgramCacheKey.bind( m );
+			m.customProgramCacheKey = () => `${key()}|morphpack-pca:${S}:${width}`;
+			return m;
+
+		};
+
+		object.material = Array.isArray( object.material ) ? object.material.map( patch ) : patch( object.material );
+		object.customDepthMaterial = patch( new MeshDepthMaterial( { depthPacking: RGBADepthPacking } ) );
+		object.customDistanceMaterial = patch( new MeshDistanceMaterial() );
+		object.userData.__morphpackShader = ps;
+		Object.defineProperty( object.userData, '__morphpackShader', { enumerable: false } );
+		const previous = object.onBeforeRender;
+		object.onBeforeRender = function ( ...args ) {
+
+			const w = this.morphTargetInfluences;
+			for ( let k = 0; k < K; k ++ ) {
+
+				const j = 4 * ( k >> 2 ) + ( k & 3 );
+				weights[ j ] = w[ 3 * k ];
+				weights[ 4 * S + j ] = w[ 3 * k + 1 ];
+				weights[ 8 * S + j ] = w[ 3 * k + 2 ];
+
+			}
+
+			weights[ 12 * S ] = w[ 3 * K ]; weights[ 12 * S + 1 ] = w[ 3 * K + 1 ]; weights[ 12 * S + 2 ] = w[ 3 * K + 2 ];
+			return previous.apply( this, args );
+
+		};
 
 	}
 
@@ -1105,6 +1192,19 @@ export class GLTFMorphPCACompression {
 				targets[ t ].needsUpdate = true;
 
 			}
+
+		} else if ( ps.path === 'shader' ) {
+
+			const { S, texture } = ps.shader;
+			const data = texture.image.data;
+			for ( let i = 0; i < N; i ++ ) {
+
+				const o = map[ i ] * K;
+				for ( let k = 0; k < K; k ++ ) data[ 4 * S * i + k ] = q[ o + k ];
+
+			}
+
+			texture.needsUpdate = true;
 
 		} else {
 

@@ -1,6 +1,8 @@
 // Measurement (not a test): render time per frame in Chromium (WebGL2) of the plugin's two
-// paths, 'morph' (three.js GPU morph targets, 3K + 3 layers) and 'cpu' (positions, and with
-// normals the transported normals, evaluated in JS and uploaded each frame).
+// paths, 'morph' (three.js GPU morph targets, 3K + 3 layers), 'shader' (the PCA evaluated in the
+// vertex shader from a coefficient texture) and 'cpu' (positions, and with normals the
+// transported normals, evaluated in JS and uploaded each frame); the image of each path at one
+// time against the CPU path's.
 //
 //   node three/measure/paths.mjs PACKED.glb...     (from js/; Chromium at /usr/bin/chromium)
 //
@@ -29,7 +31,10 @@ import { MorphpackDecoder } from 'morphpack';
 import { GLTFMorphPCACompression } from 'morphpack/three';
 window.measure = async ( url, options ) => {
   await MorphpackDecoder.ready;
-  const renderer = new THREE.WebGLRenderer( { canvas: document.getElementById( 'c' ) } );
+  const canvas = document.createElement( 'canvas' );
+  canvas.width = canvas.height = 256;
+  const renderer = new THREE.WebGLRenderer( { canvas, preserveDrawingBuffer: true } );
+  renderer.setClearColor( 0x000000, 1 );
   const gl = renderer.getContext();
   const loader = new GLTFLoader();
   loader.register( ( p ) => new GLTFMorphPCACompression( p, MorphpackDecoder, { ...options, maxMorphTargets: 100000 } ) );
@@ -38,7 +43,8 @@ window.measure = async ( url, options ) => {
   scene.add( gltf.scene, new THREE.HemisphereLight( 0xffffff, 0x444444, 2 ) );
   let mesh;
   gltf.scene.traverse( ( o ) => { if ( o.isMesh && ! mesh ) mesh = o; } );
-  const sphere = mesh.geometry.boundingSphere;
+  gltf.scene.updateMatrixWorld( true );
+  const sphere = new THREE.Box3().setFromObject( gltf.scene ).getBoundingSphere( new THREE.Sphere() );
   const camera = new THREE.PerspectiveCamera( 40, 1, sphere.radius * 0.1, sphere.radius * 10 );
   camera.position.copy( sphere.center ).add( new THREE.Vector3( 0, 0, sphere.radius * 3 ) );
   camera.lookAt( sphere.center );
@@ -49,7 +55,7 @@ window.measure = async ( url, options ) => {
   const frame = ( i ) => {
     mixer.setTime( ( d * i ) / 60 );
     renderer.render( scene, camera );
-    gl.readPixels( 0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px );
+    gl.readPixels( 128, 128, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px );
   };
   for ( let i = 0; i < 5; i ++ ) frame( i ); // compile, upload
   const runs = [];
@@ -59,10 +65,14 @@ window.measure = async ( url, options ) => {
     runs.push( ( performance.now() - t0 ) / 60 );
   }
   runs.sort( ( a, b ) => a - b );
+  // The image at one time, to compare the paths.
+  frame( 30 );
+  const image = new Uint8Array( 256 * 256 * 4 );
+  gl.readPixels( 0, 0, 256, 256, gl.RGBA, gl.UNSIGNED_BYTE, image );
   const info = GLTFMorphPCACompression.getInfo( mesh );
   const limits = { layers: gl.getParameter( gl.MAX_ARRAY_TEXTURE_LAYERS ), vertexUniforms: gl.getParameter( gl.MAX_VERTEX_UNIFORM_VECTORS ), renderer: gl.getParameter( gl.RENDERER ) };
   renderer.dispose();
-  return { ms: runs[ 1 ], info, limits, vertices: mesh.geometry.attributes.position.count };
+  return { ms: runs[ 1 ], info, limits, vertices: mesh.geometry.attributes.position.count, image: Array.from( image ) };
 };
 window.ready = true;
 </script>`;
@@ -78,7 +88,8 @@ try {
 	let printed = false;
 	for ( let i = 0; i < files.length; i ++ ) {
 
-		for ( const [ label, options ] of [ [ 'morph', { path: 'morph', normals: 'static' } ], [ 'cpu', { path: 'cpu', normals: 'static' } ], [ 'cpu + normals', { path: 'cpu', normals: 'recompute' } ] ] ) {
+		let reference = null;
+		for ( const [ label, options ] of [ [ 'cpu', { path: 'cpu', normals: 'static' } ], [ 'morph', { path: 'morph', normals: 'static' } ], [ 'shader', { path: 'shader', normals: 'static' } ], [ 'cpu + normals', { path: 'cpu', normals: 'recompute' } ] ] ) {
 
 			const r = await tab.evaluate( ( [ url, o ] ) => window.measure( url, o ), [ `${server.origin}/f${i}/${basename( files[ i ] )}`, options ] );
 			if ( ! printed ) {
@@ -88,7 +99,18 @@ try {
 
 			}
 
-			console.log( `${basename( files[ i ] )}: ${r.vertices} vertices, K ${r.info.basisCount} (${3 * r.info.basisCount + 3} targets), path ${r.info.path}${label.includes( 'normals' ) ? ' + normals' : ''}: ${r.ms.toFixed( 2 )} ms per frame` );
+			// Image against the CPU path's (static normals): the share of pixels that differ by more than 8.
+			let differ = 0, lit = 0;
+			if ( ! reference ) reference = r.image;
+			for ( let p = 0; p < r.image.length; p += 4 ) {
+
+				const d = Math.max( Math.abs( r.image[ p ] - reference[ p ] ), Math.abs( r.image[ p + 1 ] - reference[ p + 1 ] ), Math.abs( r.image[ p + 2 ] - reference[ p + 2 ] ) );
+				if ( d > 8 ) differ ++;
+				if ( reference[ p ] + reference[ p + 1 ] + reference[ p + 2 ] > 0 ) lit ++;
+
+			}
+
+			console.log( `${basename( files[ i ] )}: ${r.vertices} vertices, K ${r.info.basisCount} (${3 * r.info.basisCount + 3} targets), path ${r.info.path}${label.includes( 'normals' ) ? ' + normals' : ''}: ${r.ms.toFixed( 2 )} ms per frame; image: ${differ} of ${lit} lit pixels of the CPU path's differ` );
 
 		}
 
