@@ -726,8 +726,9 @@ async function decodeAsync(header, sections, triangles = null) {
   const msg = {
     type: 'decode',
     id: pool.nextId++,
-    header: toBytes(header, 'HEADER section').slice(),
-    sections: sections.map((s) => toBytes(s).slice()),
+    // new Uint8Array(view) copies (a Node Buffer's slice() would not).
+    header: new Uint8Array(toBytes(header, 'HEADER section')),
+    sections: sections.map((s) => new Uint8Array(toBytes(s))),
     triangles: triangles == null ? null : Uint32Array.from(triangles),
   };
   for (;;) {

@@ -182,3 +182,27 @@ for (const c of corpus.filter((x) => x.code === 'STREAM_INVALID')) {
     });
   });
 }
+
+test('every STREAM_INVALID file through decodeAsync in two workers: rejected with the native code', { skip }, async () => {
+  const cases = corpus.filter((x) => x.code === 'STREAM_INVALID');
+  const valid = morphStreams(load(corpus.find((x) => x.valid).file))[0];
+  await MorphpackDecoder.useWorkers(2);
+  try {
+    const jobs = cases.map(async (c) => {
+      const want = nativeStreamError(c.file);
+      const [st] = morphStreams(load(c.file));
+      await assert.rejects(MorphpackDecoder.decodeAsync(st.header, st.sections, st.triangles), (e) => {
+        assert.ok(e instanceof MorphpackError, `${c.file}: ${e}`);
+        assert.equal(e.codeName, want.codeName, `${c.file}: ${e.message}`);
+        assert.equal(e.section, want.section, `${c.file}: ${e.message}`);
+        return true;
+      });
+    });
+    await Promise.all(jobs);
+    // The workers are alive and decode a valid stream afterwards.
+    const r = await MorphpackDecoder.decodeAsync(valid.header, valid.sections, valid.triangles);
+    assert.deepEqual(r.quantized, MorphpackDecoder.decode(valid.header, valid.sections, valid.triangles).quantized);
+  } finally {
+    await MorphpackDecoder.useWorkers(0);
+  }
+});

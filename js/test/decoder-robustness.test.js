@@ -319,3 +319,24 @@ test('the memory bound of a header is above what each vector really takes', asyn
     await MorphpackDecoder.instantiate(wasm);
   }
 });
+
+test('decodeAsync in a worker copies its input: the caller\'s Node Buffers stay usable', async () => {
+  const { Buffer } = await import('node:buffer');
+  const c = parseContainer(vectors[0].mpk);
+  // Buffers sharing one ArrayBuffer, as readFileSync and its subarrays give (Buffer.alloc: not
+  // from Node's pool, whose ArrayBuffers postMessage copies instead of moving).
+  const whole = Buffer.alloc(vectors[0].mpk.length);
+  whole.set(vectors[0].mpk);
+  const offset = (u8) => u8.byteOffset - vectors[0].mpk.byteOffset;
+  const header = whole.subarray(offset(c.sections[0]), offset(c.sections[0]) + c.sections[0].length);
+  const sections = c.sections.slice(1).map((s) => whole.subarray(offset(s), offset(s) + s.length));
+  await MorphpackDecoder.useWorkers(1);
+  try {
+    const r = await MorphpackDecoder.decodeAsync(header, sections, c.triangles);
+    assert.deepEqual(r.quantized, vectors[0].quantized);
+    assert.ok(whole.buffer.byteLength > 0, 'the caller\'s buffer is not detached');
+    assert.deepEqual(new Uint8Array(whole), vectors[0].mpk);
+  } finally {
+    await MorphpackDecoder.useWorkers(0);
+  }
+});
