@@ -108,9 +108,10 @@ export interface MorphpackDecoderApi {
   /** Resolves once the wasm is instantiated: the embedded copy (morphpack_decoder_wasm.js,
    * loaded on first access), unless instantiate() was called first. */
   readonly ready: Promise<void>;
-  /** Uses a separate morphpack_decoder.wasm instead of the embedded one: a URL (fetched), a
-   * Response, its bytes or a compiled WebAssembly.Module. Call it before the first `ready`;
-   * streams of an earlier instance stop working. */
+  /** Uses a separate morphpack_decoder.wasm instead of the embedded one: a URL (fetched; a
+   * file: URL is read from disk in Node), a Response, its bytes or a compiled
+   * WebAssembly.Module. Call it before the first `ready`; streams of an earlier instance stop
+   * working. */
   instantiate(
     source: string | URL | Response | ArrayBuffer | ArrayBufferView | WebAssembly.Module,
   ): Promise<MorphpackDecoderApi>;

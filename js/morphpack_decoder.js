@@ -95,7 +95,11 @@ function base64ToBytes(text) {
 
 async function compile(source) {
   if (source instanceof WebAssembly.Module) return source;
-  if (typeof source === 'string' || (typeof URL === 'function' && source instanceof URL)) {
+  if (typeof URL === 'function' && source instanceof URL && source.protocol === 'file:') {
+    // Node's fetch takes no file: URLs (new URL('./morphpack_decoder.wasm', import.meta.url)).
+    const { readFile } = await import('node:fs/promises');
+    source = await readFile(source);
+  } else if (typeof source === 'string' || (typeof URL === 'function' && source instanceof URL)) {
     source = await fetch(source);
   }
   if (typeof Response === 'function' && source instanceof Response) {

@@ -111,3 +111,16 @@ test('the error message has the contract form', () => {
   }
   s.dispose();
 });
+
+test('instantiate() from a file: URL, bytes or a compiled module decodes the same', async () => {
+  const url = new URL('../morphpack_decoder.wasm', import.meta.url);
+  const { readFileSync } = await import('node:fs');
+  const bytes = readFileSync(url);
+  for (const source of [url, bytes, new WebAssembly.Module(bytes)]) {
+    assert.equal(await MorphpackDecoder.instantiate(source), MorphpackDecoder);
+    const s = MorphpackDecoder.decodeContainer(vectors[0].mpk);
+    assert.deepEqual(s.getQuantized(), vectors[0].quantized);
+    s.dispose();
+  }
+  await assert.rejects(MorphpackDecoder.instantiate({}), TypeError);
+});
