@@ -34,6 +34,10 @@ if(MORPHPACK_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The version every command prints (--version) and the installed CMake package carries.
+add_compile_definitions(MORPHPACK_VERSION="${PROJECT_VERSION}")
+
+include(GNUInstallDirs)
 add_subdirectory(lib)
 if(MORPHPACK_BUILD_TOOLS)
   add_subdirectory(gltf-tools)
@@ -48,3 +52,36 @@ if(MORPHPACK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Installation: the commands, the libraries with their headers, a CMake package
+# (find_package(morphpack): morphpack::decoder, morphpack::encoder) and pkg-config files.
+# The Khronos glTF-Validator runner goes to share/morphpack so that the installed
+# morphpack-validate finds it without the source tree (docs/install.md).
+include(CMakePackageConfigHelpers)
+install(DIRECTORY lib/include/morphpack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT morphpackTargets NAMESPACE morphpack:: FILE morphpackTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/morphpack)
+configure_package_config_file(cmake/morphpackConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/morphpackConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/morphpack)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/morphpackConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/morphpackConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/morphpackConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/morphpack)
+# Relocatable pkg-config files: the prefix is found from the .pc file's own folder, so an
+# install with `cmake --install --prefix P` (or a moved prefix) is described correctly.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(MORPHPACK_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+else()
+  string(REGEX REPLACE "[^/]+" ".." _morphpack_up "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+  set(MORPHPACK_PC_PREFIX "\${pcfiledir}/${_morphpack_up}")
+endif()
+foreach(_pc morphpack morphpack-encoder)
+  configure_file(cmake/${_pc}.pc.in ${CMAKE_CURRENT_BINARY_DIR}/${_pc}.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${_pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()
+install(PROGRAMS tools/validate.js DESTINATION ${CMAKE_INSTALL_DATADIR}/morphpack)
+# The validator package itself, when scripts/setup.sh installed it (tools/node is not in git).
+install(DIRECTORY tools/node/node_modules DESTINATION ${CMAKE_INSTALL_DATADIR}/morphpack/node
+        OPTIONAL)

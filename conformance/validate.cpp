@@ -1439,7 +1439,10 @@ bool Report::HasCode(const std::string& code) const {
   return false;
 }
 
-static const char* kVersion = "morphpack-validate 0.1.0";
+#ifndef MORPHPACK_VERSION
+#define MORPHPACK_VERSION "0.0.0"
+#endif
+static const char* kVersion = "morphpack-validate " MORPHPACK_VERSION;
 
 Report ValidateBytes(const std::vector<uint8_t>& bytes, const std::string& name,
                      const std::string& base_dir, const Options& options) {

@@ -58,12 +58,23 @@ void Note(Report* report, const char* code, int severity, const std::string& tex
   report->messages.push_back(m);
 }
 
+// The runner of an installed morphpack-validate: PREFIX/bin/morphpack-validate looks for
+// PREFIX/share/morphpack/validate.js (installed with node/node_modules/gltf-validator beside it).
+std::string InstalledScript() {
+  std::error_code ec;
+  std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec || exe.empty()) return "";
+  std::filesystem::path script = exe.parent_path().parent_path() / "share" / "morphpack" / "validate.js";
+  return IsFile(script.string()) ? script.string() : "";
+}
+
 }  // namespace
 
 void RunKhronos(const std::string& path, const Options& options, Report* report,
                 std::string* version) {
   std::string script = options.khronos_script;
   if (script.empty() && std::getenv("MORPHPACK_KHRONOS_SCRIPT")) script = std::getenv("MORPHPACK_KHRONOS_SCRIPT");
+  if (script.empty()) script = InstalledScript();
   if (script.empty()) script = std::string(MORPHPACK_SOURCE_DIR) + "/tools/validate.js";
   std::string dir = script.substr(0, script.find_last_of('/') == std::string::npos ? 0 : script.find_last_of('/'));
   if (dir.empty()) dir = ".";

@@ -23,7 +23,9 @@ const char* kUsage =
     "  -o, --out FILE      also write the JSON report(s) to FILE\n"
     "  --no-khronos        do not run the Khronos glTF-Validator\n"
     "  --node PATH         node executable (default: node in PATH)\n"
-    "  --khronos-script P  the Khronos runner (default: tools/validate.js of the source tree)\n"
+    "  --khronos-script P  the Khronos runner (default: share/morphpack/validate.js of the\n"
+    "                      installation, else tools/validate.js of the source tree)\n"
+    "  --version           print the version\n"
     "  --list-codes        print the code table (conformance/CODES.md) and exit\n"
     "\n"
     "Exit status: 0 no errors, 1 errors found, 2 usage error.\n";
@@ -56,6 +58,9 @@ int main(int argc, char** argv) {
       return 0;
     } else if (a == "-h" || a == "--help") {
       std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--version") {
+      std::printf("morphpack-validate %s\n", MORPHPACK_VERSION);
       return 0;
     } else if (a.size() > 1 && a[0] == '-') {
       std::fprintf(stderr, "morphpack-validate: unknown option %s\n%s", a.c_str(), kUsage);

@@ -21,9 +21,11 @@ endif()
 add_library(morphpack_gltf STATIC
   tinygltf_impl.cpp
   gltf_model.cpp
+  gltf_refs.cpp
   gltf_read.cpp
   weld.cpp
   extension.cpp
+  batch.cpp
   gltf_write.cpp
   gltf_unpack.cpp
   sample.cpp
@@ -42,3 +44,4 @@ set_source_files_properties(tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 add_executable(morphpack main.cpp)
 target_link_libraries(morphpack PRIVATE morphpack_gltf)
 target_compile_options(morphpack PRIVATE ${MORPHPACK_WARNINGS})
+install(TARGETS morphpack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

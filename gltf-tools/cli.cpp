@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "batch.hpp"
 #include "extension.hpp"
 #include "gltf_read.hpp"
 #include "gltf_unpack.hpp"
@@ -67,6 +68,7 @@ bool ParseArgs(int argc, char** argv, int first, const std::vector<OptionSpec>& 
       }
       if (a == "-o") a = "--out";
       if (a == "-h") a = "--help";
+      if (a == "-j") a = "--jobs";
       const OptionSpec* spec = nullptr;
       for (const OptionSpec& s : specs)
         if (a == s.name) spec = &s;
@@ -149,14 +151,41 @@ double Bpfv(size_t bytes, double frame_vertices) {
 // ---------------------------------------------------------------------------------------------
 // Loading any input as a glTF document: a .glb/.gltf, or OBJ/OFF frames as a vertex cache.
 
+// A rest mesh and a point cache: `pack MESH.obj|MESH.off|MESH.glb CACHE.pc2|CACHE.mdd`.
+bool IsPointCacheInput(const std::vector<std::string>& inputs) {
+  return inputs.size() == 2 && morphpack::IsPointCachePath(inputs[1]) && !morphpack::IsPointCachePath(inputs[0]);
+}
+
 Status LoadInput(const std::vector<std::string>& inputs, uint32_t frame_begin, uint32_t frame_end,
                  double fps, Document* doc, bool* from_frames) {
+  for (const std::string& in : inputs)
+    if (morphpack::IsPointCachePath(in) && !IsPointCacheInput(inputs))
+      return Err(StatusCode::kInvalidArgument,
+                 in + ": a point cache is given as MESH CACHE (the rest mesh first, one cache)");
+  if (IsPointCacheInput(inputs) && IsGltfPath(inputs[0])) {
+    // The glTF keeps everything it has; its mesh gets the cache as a vertex animation. The
+    // frames and the rate are applied here, so the caller must not apply them again.
+    *from_frames = false;
+    Status s = LoadDocument(inputs[0], doc);
+    if (!s.ok()) return s;
+    morphpack::PointCache cache;
+    s = morphpack::ReadPointCache(inputs[1], &cache);
+    if (!s.ok()) return s;
+    VertexCacheOptions vo;
+    vo.fps = fps > 0 ? fps : cache.fps > 0 ? cache.fps : 30.0;
+    vo.name = fs::path(inputs[1]).stem().string();
+    return AttachPointCache(cache, frame_begin, frame_end, vo, inputs[0] + ": ", &doc->model);
+  }
   *from_frames = !(inputs.size() == 1 && IsGltfPath(inputs[0]));
   if (!*from_frames) return LoadDocument(inputs[0], doc);
   morphpack::DynamicMesh dm;
-  Status s = morphpack::ReadFrameSequence(inputs, &dm, frame_begin, frame_end);
+  double cache_fps = 0;
+  Status s = IsPointCacheInput(inputs)
+                 ? morphpack::ReadPointCacheSequence(inputs[0], inputs[1], &dm, frame_begin, frame_end, &cache_fps)
+                 : morphpack::ReadFrameSequence(inputs, &dm, frame_begin, frame_end);
   if (!s.ok()) return s;
   VertexCacheOptions vo;
+  if (cache_fps > 0) vo.fps = cache_fps;
   if (fps > 0) vo.fps = fps;
   vo.name = fs::path(inputs[0]).filename().string();
   if (vo.name.empty()) vo.name = fs::path(inputs[0]).parent_path().filename().string();
@@ -170,13 +199,16 @@ Status LoadInput(const std::vector<std::string>& inputs, uint32_t frame_begin, u
 struct BakedMesh {
   std::string name;
   morphpack::DynamicMesh mesh;
+  double fps = 0;  // frame rate of the first clip (0: unknown, frame files)
 };
 
 Status Bake(const std::vector<std::string>& inputs, int levels, std::vector<BakedMesh>* out) {
   if (!(inputs.size() == 1 && IsGltfPath(inputs[0]))) {
     BakedMesh b;
     b.name = inputs[0];
-    Status s = morphpack::ReadFrameSequence(inputs, &b.mesh);
+    Status s = IsPointCacheInput(inputs) && !IsGltfPath(inputs[0])
+                   ? morphpack::ReadPointCacheSequence(inputs[0], inputs[1], &b.mesh)
+                   : morphpack::ReadFrameSequence(inputs, &b.mesh);
     if (!s.ok()) return s;
     out->push_back(std::move(b));
     return Status::Ok();
@@ -199,6 +231,8 @@ Status Bake(const std::vector<std::string>& inputs, int levels, std::vector<Bake
   for (const AnimatedMesh& am : meshes) {
     BakedMesh b;
     b.name = MeshName(doc.model, am.mesh);
+    if (!am.clips.empty() && am.clips[0].times.size() >= 2 && am.clips[0].times[1] > am.clips[0].times[0])
+      b.fps = 1.0 / (double(am.clips[0].times[1]) - double(am.clips[0].times[0]));
     b.mesh.vertex_count = am.gltf_vertex_count();
     b.mesh.frame_count = am.frame_count();
     uint32_t offset = 0;
@@ -225,9 +259,16 @@ const char* kPackHelp =
     "\n"
     "Compresses every mesh with morph-target animation into EXT_morph_pca_compression.\n"
     "INPUT is a .glb/.gltf (weight samplers LINEAR, STEP or CUBICSPLINE), a folder of OBJ/OFF\n"
-    "frames (natural order), or a list of OBJ/OFF frame files. Everything else passes through.\n"
+    "frames (natural order), a list of OBJ/OFF frame files, or a rest mesh and a point cache:\n"
+    "MESH.obj|MESH.off|MESH.glb CACHE.pc2|CACHE.mdd (the cache's points in the order of the\n"
+    "mesh's vertices; a glTF needs exactly one primitive of that vertex count and keeps its\n"
+    "materials and everything else). Everything else passes through.\n"
     "\n"
     "  -o, --out FILE     output .glb or .gltf (.gltf writes FILE.bin beside it); never the input\n"
+    "  -o DIR/            batch: every INPUT (a .glb/.gltf or a folder of frames) is packed on\n"
+    "                     its own into DIR/NAME.glb with the other options; one progress line\n"
+    "                     per file, --json for a summary of all; exit 1 if any file failed\n"
+    "  -j, --jobs N       batch: N files at once (default 1)\n"
     "  --frames A:B       only frames A (inclusive) to B (exclusive) of the frame sequence\n"
     "  --fps R            sample glTF clips at R frames per second instead of their keyframes;\n"
     "                     for frame folders, the playback rate of the output (default 30)\n"
@@ -252,7 +293,7 @@ int CmdPack(int argc, char** argv) {
                  {{"--out", true}, {"--frames", true}, {"--fps", true}, {"--target-kg", true},
                   {"--max-error", true}, {"--basis", true}, {"--step", true}, {"--levels", true},
                   {"--required", false}, {"--keep-vertex-order", false}, {"--fast-decode", false}, {"--json", false},
-                  {"--quiet", false}, {"--help", false}},
+                  {"--quiet", false}, {"--jobs", true}, {"--help", false}},
                  &a, &err))
     return Usage("pack", err);
   if (a.has("--help")) {
@@ -262,7 +303,26 @@ int CmdPack(int argc, char** argv) {
   if (a.positional.empty()) return Usage("pack", "missing INPUT");
   if (!a.has("--out")) return Usage("pack", "missing -o OUT.glb");
   std::string out = a.get("--out");
-  if (!IsGltfPath(out)) return Usage("pack", "-o must end in .glb or .gltf: " + out);
+  if ((!out.empty() && out.back() == '/') || IsDirectory(out)) {
+    // Batch: every input is one file to pack (README "Batches"), each in a child process.
+    BatchOptions bo;
+    bo.inputs = a.positional;
+    bo.out_dir = out;
+    bo.json = a.has("--json");
+    bo.quiet = a.has("--quiet");
+    if (a.has("--jobs")) {
+      uint32_t j = 0;
+      if (!ParseUint(a.get("--jobs"), &j) || j == 0 || j > 256) return Usage("pack", "-j needs a count of jobs (1 to 256)");
+      bo.jobs = j;
+    }
+    for (const auto& [k, v] : a.values)
+      if (k != "--out" && k != "--jobs") bo.pack_args.insert(bo.pack_args.end(), {k, v});
+    for (const std::string& f : a.flags)
+      if (f != "--json" && f != "--quiet") bo.pack_args.push_back(f);
+    return RunPackBatch(bo);
+  }
+  if (a.has("--jobs")) return Usage("pack", "-j is for batches: -o OUTDIR/ with several inputs");
+  if (!IsGltfPath(out)) return Usage("pack", "-o must end in .glb or .gltf (or be a folder ending in /): " + out);
   PackOptions po;
   po.required = a.has("--required");
   po.keep_vertex_order = a.has("--keep-vertex-order");
@@ -314,7 +374,7 @@ int CmdPack(int argc, char** argv) {
   bool from_frames = false;
   Status s = LoadInput(a.positional, fb, fe, fps, &doc, &from_frames);
   if (!s.ok()) return Fail("pack", s);
-  if (!from_frames) {
+  if (!from_frames && !IsPointCacheInput(a.positional)) {
     po.read.fps = fps;
     po.read.frame_begin = fb;
     po.read.frame_end = fe;
@@ -380,7 +440,7 @@ int CmdPack(int argc, char** argv) {
 // unpack
 
 const char* kUnpackHelp =
-    "usage: morphpack unpack IN.glb -o OUT.glb|OUT.gltf|DIR/ [--level L] [--json]\n"
+    "usage: morphpack unpack IN.glb -o OUT.glb|OUT.gltf|OUT.pc2|OUT.mdd|DIR/ [--level L] [--json]\n"
     "\n"
     "Decodes EXT_morph_pca_compression into standard glTF (no extension left): the decoded\n"
     "form of spec/README.md. With -o DIR/ (a trailing slash or an existing folder), writes one\n"
@@ -388,6 +448,9 @@ const char* kUnpackHelp =
     "packed from OBJ frames, the order of the source frames, except that pack --required\n"
     "(without --keep-vertex-order) puts the vertices in the stream's order (spec A.15);\n"
     "morphpack eval lines such frames up with the source.\n"
+    "\n"
+    "With -o OUT.pc2 or OUT.mdd, writes the one animated mesh's frames as a point cache\n"
+    "(glTF vertex order, as the OBJ frames).\n"
     "\n"
     "  --level L   decode only the first L LEVEL sections (progressive preview)\n"
     "  --json      print a summary as JSON\n";
@@ -437,10 +500,26 @@ int CmdUnpack(int argc, char** argv) {
   }
   if (SamePath(in, out)) return Fail("unpack", Err(StatusCode::kInvalidArgument, out + ": is the input; choose another -o"));
   bool to_dir = (!out.empty() && out.back() == '/') || IsDirectory(out);
-  if (!to_dir && !IsGltfPath(out)) return Usage("unpack", "-o must be a .glb, .gltf or a folder ending in /");
+  const bool to_cache = !to_dir && morphpack::IsPointCachePath(out);
+  if (!to_dir && !to_cache && !IsGltfPath(out))
+    return Usage("unpack", "-o must be a .glb, .gltf, .pc2, .mdd or a folder ending in /");
   json j;
   j["output"] = out;
-  if (to_dir) {
+  if (to_cache) {
+    std::vector<BakedMesh> meshes;
+    Status s = Bake({in}, levels, &meshes);
+    if (!s.ok()) return Fail("unpack", s);
+    if (meshes.size() != 1)
+      return Fail("unpack", Err(StatusCode::kInvalidArgument,
+                                in + ": has " + std::to_string(meshes.size()) +
+                                    " animated meshes; a point cache holds one (use -o DIR/ for OBJ frames)"));
+    s = morphpack::WritePointCache(out, meshes[0].mesh, meshes[0].fps);
+    if (!s.ok()) return Fail("unpack", s);
+    std::printf("%s: %u frames of %u vertices written to %s\n", meshes[0].name.c_str(), meshes[0].mesh.frame_count,
+                meshes[0].mesh.vertex_count, out.c_str());
+    j["meshes"] = json::array({{{"name", meshes[0].name}, {"frames", meshes[0].mesh.frame_count},
+                                {"vertices", meshes[0].mesh.vertex_count}}});
+  } else if (to_dir) {
     std::vector<BakedMesh> meshes;
     Status s = Bake({in}, levels, &meshes);
     if (!s.ok()) return Fail("unpack", s);
@@ -837,6 +916,8 @@ const char* kMainHelp =
     "  eval     KG error, maximum error, RMS surface distance between two animations\n"
     "  sample   write a generated morph-animated glTF\n"
     "\n"
+    "  --version  print the version\n"
+    "\n"
     "Quick start: morphpack sample -o s.glb && morphpack pack s.glb -o p.glb && morphpack info p.glb\n";
 
 }  // namespace
@@ -851,6 +932,12 @@ int RunCli(int argc, char** argv) {
     std::fputs(kMainHelp, stdout);
     return kExitOk;
   }
+  // --version anywhere (morphpack --version, morphpack pack --version) prints the version only.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--version") {
+      std::printf("morphpack %s\n", MORPHPACK_VERSION);
+      return kExitOk;
+    }
   try {
     if (cmd == "pack") return CmdPack(argc, argv);
     if (cmd == "unpack") return CmdUnpack(argc, argv);

@@ -1,5 +1,6 @@
 // Loading, saving and checked accessor access (gltf_model.hpp).
 #include "gltf_model.hpp"
+#include "gltf_refs.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -185,6 +186,8 @@ Status LoadDocument(const std::string& path, Document* doc) {
                    path + ": extensionsUsed: " + ext +
                        " is not supported in input (decompress the file first)");
   tinygltf::Model& m = doc->model;
+  Status refs = CheckReferences(m, path);
+  if (!refs.ok()) return refs;
   // Buffers and views must be consistent before anything reads them.
   for (size_t i = 0; i < m.bufferViews.size(); ++i) {
     const tinygltf::BufferView& bv = m.bufferViews[i];

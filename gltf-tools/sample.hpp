@@ -7,6 +7,7 @@
 #pragma once
 
 #include "gltf_model.hpp"
+#include "morphpack/io.hpp"
 
 namespace mpgltf {
 
@@ -18,5 +19,13 @@ struct VertexCacheOptions {
 
 void BuildVertexCacheModel(const morphpack::DynamicMesh& mesh, const VertexCacheOptions& options,
                            tinygltf::Model* model);
+
+// Gives the glTF's one primitive whose POSITION count is the cache's point count the frames
+// [begin, end) of `cache` (end = 0: all) as a vertex animation of the same form: a target per
+// frame (frame f minus the primitive's POSITION) and one LINEAR weight animation. Everything
+// else in the model is kept. Errors (no such primitive, several, a primitive that already has
+// targets) are prefixed with `where`.
+Status AttachPointCache(const morphpack::PointCache& cache, uint32_t begin, uint32_t end,
+                        const VertexCacheOptions& options, const std::string& where, tinygltf::Model* model);
 
 }  // namespace mpgltf

@@ -19,7 +19,9 @@ add_library(morphpack_decoder STATIC
   src/common/static_coder.cpp
   src/decoder/decoder.cpp
 )
-target_include_directories(morphpack_decoder PUBLIC include PRIVATE src)
+target_include_directories(morphpack_decoder PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
+set_target_properties(morphpack_decoder PROPERTIES EXPORT_NAME decoder)
 target_compile_options(morphpack_decoder PRIVATE ${MORPHPACK_WARNINGS})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -28,11 +30,14 @@ add_library(morphpack_encoder STATIC
   src/encoder/decimation.cpp
   src/encoder/encoder.cpp
 )
-target_include_directories(morphpack_encoder PUBLIC include PRIVATE src)
-target_link_libraries(morphpack_encoder PUBLIC morphpack_decoder PRIVATE Eigen3::Eigen)
+target_include_directories(morphpack_encoder PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
+# Eigen is header-only and private: an installed encoder needs no Eigen to link.
+target_link_libraries(morphpack_encoder PUBLIC morphpack_decoder PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+set_target_properties(morphpack_encoder PROPERTIES EXPORT_NAME encoder)
 target_compile_options(morphpack_encoder PRIVATE ${MORPHPACK_WARNINGS})
 
-add_library(morphpack_io STATIC src/io/frame_sequence.cpp)
+add_library(morphpack_io STATIC src/io/frame_sequence.cpp src/io/atomic_file.cpp src/io/point_cache.cpp)
 target_include_directories(morphpack_io PUBLIC include PRIVATE src)
 target_compile_options(morphpack_io PRIVATE ${MORPHPACK_WARNINGS})
 
@@ -50,3 +55,6 @@ if(draco_FOUND AND TARGET draco::draco)
   target_link_libraries(morphpack_metrics PRIVATE draco::draco)
   target_compile_definitions(morphpack_metrics PRIVATE MORPHPACK_HAVE_DRACO=1)
 endif()
+
+install(TARGETS morphpack_decoder morphpack_encoder EXPORT morphpackTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -26,7 +26,7 @@ morphpack_test(test_conformance_vectors test_conformance_vectors.cpp)
 target_link_libraries(test_conformance_vectors PRIVATE morphpack_conformance)
 
 # Frame-sequence I/O and metrics (lib/src/io, lib/src/metrics)
-morphpack_test(test_io_metrics test_io.cpp test_metrics.cpp)
+morphpack_test(test_io_metrics test_io.cpp test_point_cache.cpp test_metrics.cpp)
 target_link_libraries(test_io_metrics PRIVATE morphpack_io morphpack_metrics)
 # Tell the tests whether the metrics library was built with CGAL / Draco (they skip otherwise).
 get_target_property(_morphpack_metrics_defs morphpack_metrics COMPILE_DEFINITIONS)
@@ -76,4 +76,11 @@ if(TARGET morphpack_validate)
   if(nlohmann_json_FOUND)
     target_link_libraries(test_conformance PRIVATE nlohmann_json::nlohmann_json)
   endif()
+endif()
+
+# Installation (cmake --install): find_package, pkg-config, the installed commands.
+if(TARGET morphpack AND TARGET morphpack-validate)
+  add_test(NAME Install.PrefixServesFindPackagePkgConfigAndTheValidator
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Install.PrefixServesFindPackagePkgConfigAndTheValidator PROPERTIES TIMEOUT 300)
 endif()

@@ -689,3 +689,188 @@ TEST_F(BadInputContract, MeshesWithoutMorphAnimationOrTrianglesPassThroughWithAW
   EXPECT_NE(r.err.find("no mesh with morph-target animation"), std::string::npos) << r.err;
   ExpectValid(P("still.glb"));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Point caches: pack MESH CACHE, unpack -o OUT.pc2|OUT.mdd
+
+namespace {
+
+// A static glTF (one mesh, one primitive, a material, no targets) of frame 0 of OBJ `obj`,
+// with its buffer in NAME.bin beside it.
+void WriteStaticGltf(const std::string& obj, const std::string& gltf) {
+  std::vector<float> p;
+  std::vector<uint32_t> t;
+  std::ifstream in(obj);
+  std::string tag;
+  while (in >> tag) {
+    if (tag == "v") {
+      float x, y, z;
+      in >> x >> y >> z;
+      p.insert(p.end(), {x, y, z});
+    } else if (tag == "f") {
+      for (int k = 0; k < 3; ++k) {
+        std::string v;
+        in >> v;
+        t.push_back(uint32_t(std::stoul(v)) - 1);
+      }
+    } else {
+      std::getline(in, tag);
+    }
+  }
+  std::string bin(reinterpret_cast<const char*>(p.data()), p.size() * 4);
+  bin.append(reinterpret_cast<const char*>(t.data()), t.size() * 4);
+  const std::string bin_name = fs::path(gltf).stem().string() + ".bin";
+  WriteText((fs::path(gltf).parent_path() / bin_name).string(), bin);
+  std::vector<float> lo(3, 1e30f), hi(3, -1e30f);
+  for (size_t i = 0; i < p.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], p[i]);
+    hi[i % 3] = std::max(hi[i % 3], p[i]);
+  }
+  json j = {{"asset", {{"version", "2.0"}}},
+            {"buffers", {{{"uri", bin_name}, {"byteLength", bin.size()}}}},
+            {"bufferViews", {{{"buffer", 0}, {"byteLength", p.size() * 4}},
+                             {{"buffer", 0}, {"byteOffset", p.size() * 4}, {"byteLength", t.size() * 4}}}},
+            {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", p.size() / 3}, {"type", "VEC3"},
+                            {"min", lo}, {"max", hi}},
+                           {{"bufferView", 1}, {"componentType", 5125}, {"count", t.size()}, {"type", "SCALAR"}}}},
+            {"materials", {{{"name", "keep-me"}}}},
+            {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}, {"material", 0}}}}}}},
+            {"nodes", {{{"mesh", 0}}}},
+            {"scenes", {{{"nodes", {0}}}}},
+            {"scene", 0}};
+  WriteText(gltf, j.dump());
+}
+
+}  // namespace
+
+TEST_F(GltfTools, PackReadsAnObjRestMeshWithAPointCacheAndUnpackWritesOne) {
+  ASSERT_EQ(Tool("sample -o " + Quote(P("s.glb")) + " --frames 12").exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("frames/"))).exit_code, 0);
+  for (const char* ext : {"pc2", "mdd"}) {
+    const std::string cache = P(std::string("s.") + ext), packed = P(std::string("p-") + ext + ".glb");
+    ToolRun u = Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(cache));
+    ASSERT_EQ(u.exit_code, 0) << u.err;
+    ToolRun r = Tool("pack " + Quote(P("frames/frame0000.obj")) + " " + Quote(cache) + " -o " + Quote(packed) +
+                     " --target-kg 0.3 --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    json e = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(packed));
+    EXPECT_LE(e["meshes"][0]["kgError"].get<double>(), 0.3) << e.dump();
+    EXPECT_EQ(GltfJson(packed)["animations"].size(), 1u);
+    // And back out as a cache of the same shape.
+    const std::string back = P(std::string("back.") + ext);
+    ASSERT_EQ(Tool("unpack " + Quote(packed) + " -o " + Quote(back)).exit_code, 0);
+    EXPECT_EQ(fs::file_size(back), fs::file_size(cache)) << ext;
+  }
+}
+
+TEST_F(GltfTools, PackAnimatesAStaticGltfWithAPointCacheKeepingItsMaterial) {
+  ASSERT_EQ(Tool("sample -o " + Quote(P("s.glb")) + " --frames 10").exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("frames/"))).exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("s.mdd"))).exit_code, 0);
+  WriteStaticGltf(P("frames/frame0000.obj"), P("rest.gltf"));
+  ToolRun r = Tool("pack " + Quote(P("rest.gltf")) + " " + Quote(P("s.mdd")) + " -o " + Quote(P("p.glb")) +
+                   " --target-kg 0.3 --frames 2:9 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  json j = GltfJson(P("p.glb"));
+  EXPECT_EQ(j["materials"][0]["name"], "keep-me");
+  EXPECT_EQ(j["meshes"][0]["extensions"]["EXT_morph_pca_compression"]["frameCount"], 7);
+  ExpectValid(P("p.glb"));
+  // A cache of another vertex count names both counts; nothing is written.
+  ASSERT_EQ(Tool("sample -o " + Quote(P("small.glb")) + " --frames 4 --resolution 3").exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("small.glb")) + " -o " + Quote(P("small.pc2"))).exit_code, 0);
+  r = Tool("pack " + Quote(P("rest.gltf")) + " " + Quote(P("small.pc2")) + " -o " + Quote(P("q.glb")));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("rest.gltf"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("point cache's point count"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(P("q.glb")));
+}
+
+TEST_F(GltfTools, ABrokenPointCacheIsAnErrorNamingTheFieldAndWritesNothing) {
+  ASSERT_EQ(Tool("sample -o " + Quote(P("s.glb")) + " --frames 6").exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("frames/"))).exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("s.pc2"))).exit_code, 0);
+  std::string bytes = ReadText(P("s.pc2"));
+  WriteText(P("cut.pc2"), bytes.substr(0, bytes.size() - 5));
+  ToolRun r = Tool("pack " + Quote(P("frames/frame0000.obj")) + " " + Quote(P("cut.pc2")) + " -o " + Quote(P("o.glb")));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("cut.pc2: PC2 header"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(P("o.glb")));
+  r = Tool("pack " + Quote(P("s.pc2")) + " -o " + Quote(P("o.glb")));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("rest mesh first"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(P("o.glb")));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Batches: pack IN... -o DIR/ [-j N]
+
+TEST_F(GltfTools, ABatchPacksTheGoodFilesNamesTheBrokenOnesAndExitsNonZero) {
+  ASSERT_EQ(Tool("sample -o " + Quote(P("a.glb")) + " --frames 8").exit_code, 0);
+  ASSERT_EQ(Tool("sample -o " + Quote(P("b.gltf")) + " --frames 6 --shape sheet").exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(P("a.glb")) + " -o " + Quote(P("frames/"))).exit_code, 0);
+  const std::string glb = ReadText(P("a.glb"));
+  WriteText(P("cut.glb"), glb.substr(0, glb.size() / 2));
+  WriteText(P("garbage.gltf"), "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 7}}]}]");
+  const std::string inputs = Quote(P("a.glb")) + " " + Quote(P("cut.glb")) + " " + Quote(P("b.gltf")) + " " +
+                             Quote(P("missing.glb")) + " " + Quote(P("frames")) + " " + Quote(P("garbage.gltf"));
+  ToolRun r = Tool("pack " + inputs + " -o " + Quote(P("out/")) + " -j 2 --target-kg 0.5 --json");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  json s = json::parse(r.out);
+  ASSERT_EQ(s["files"].size(), 6u);
+  EXPECT_EQ(s["packed"], 3);
+  EXPECT_EQ(s["failed"], 3);
+  std::set<std::string> bad;
+  for (const auto& f : s["files"]) {
+    const std::string in = f["input"];
+    if (f["ok"].get<bool>()) {
+      EXPECT_TRUE(Exists(f["output"].get<std::string>())) << in;
+      EXPECT_GT(f["meshes"][0]["basisCount"].get<int>(), 0) << in;
+      EXPECT_LE(f["meshes"][0]["kgError"].get<double>(), 0.5) << in;
+    } else {
+      bad.insert(fs::path(in).filename().string());
+      EXPECT_NE(f["error"].get<std::string>().find(fs::path(in).filename().string()), std::string::npos) << f.dump();
+    }
+  }
+  EXPECT_EQ(bad, (std::set<std::string>{"cut.glb", "missing.glb", "garbage.gltf"}));
+  // One progress line per file, the broken ones named.
+  for (const char* name : {"cut.glb", "missing.glb", "garbage.gltf", "a.glb", "b.gltf", "frames"})
+    EXPECT_NE(r.err.find(name), std::string::npos) << name << "\n" << r.err;
+  // Nothing partial: exactly the three outputs.
+  std::set<std::string> written;
+  for (const auto& e : fs::directory_iterator(P("out"))) written.insert(e.path().filename().string());
+  EXPECT_EQ(written, (std::set<std::string>{"a.glb", "b.glb", "frames.glb"}));
+  ExpectValid(P("out/b.glb"));
+}
+
+TEST_F(GltfTools, ABatchRefusesTwoInputsThatWouldWriteOneOutput) {
+  ASSERT_EQ(Tool("sample -o " + Quote(P("a.glb")) + " --frames 4").exit_code, 0);
+  fs::create_directories(P("x"));
+  fs::copy_file(P("a.glb"), P("x/a.glb"));
+  ToolRun r = Tool("pack " + Quote(P("a.glb")) + " " + Quote(P("x/a.glb")) + " -o " + Quote(P("out/")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("would both write"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(P("out/a.glb")));
+  EXPECT_EQ(Tool("pack " + Quote(P("a.glb")) + " -o " + Quote(P("o.glb")) + " -j 2").exit_code, 2);
+}
+
+TEST_F(GltfTools, PackRefusesAnIndexThatPointsNowhereAnywhereInTheFile) {
+  // Indices outside the animated meshes too: pack passes them through, so it checks them all.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{\"asset\":{\"version\":\"2.0\"},\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":7}}]}]}",
+       "meshes[0].primitives[0].attributes.POSITION: accessor 7 does not exist (0 accessors)"},
+      {"{\"asset\":{\"version\":\"2.0\"},\"nodes\":[{\"children\":[3]}],\"scenes\":[{\"nodes\":[0]}]}",
+       "nodes[0].children[0]: node 3 does not exist (1 node)"},
+      {"{\"asset\":{\"version\":\"2.0\"},\"nodes\":[{}],\"scenes\":[{\"nodes\":[0]}],\"scene\":2}",
+       "scene: scene 2 does not exist (1 scene)"},
+      {"{\"asset\":{\"version\":\"2.0\"},\"materials\":[{\"normalTexture\":{\"index\":0}}]}",
+       "materials[0].normalTexture.index: texture 0 does not exist (0 textures)"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string in = P("bad" + std::to_string(i) + ".gltf");
+    WriteText(in, cases[i].first);
+    ToolRun r = Tool("pack --quiet " + Quote(in) + " -o " + Quote(P("out.glb")));
+    EXPECT_EQ(r.exit_code, 1) << cases[i].first;
+    EXPECT_NE(r.err.find(in + ": " + cases[i].second), std::string::npos) << r.err;
+    EXPECT_FALSE(Exists(P("out.glb")));
+  }
+}

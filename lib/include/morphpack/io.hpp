@@ -32,6 +32,27 @@ Status WriteMeshFile(const std::string& path, const DynamicMesh& mesh, uint32_t 
 Status WriteFrameSequence(const std::string& folder, const DynamicMesh& mesh,
                           const std::string& prefix = "frame", const std::string& ext = ".obj");
 
+// Point caches (.pc2, .mdd by extension): per-vertex positions for every frame, exported by
+// DCC tools beside a rest mesh. Counts that disagree with the file's size, non-finite
+// coordinates and unknown versions are errors naming the file and the field; nothing is
+// allocated before the header has been checked against the file's size.
+struct PointCache {
+  uint32_t point_count = 0;
+  uint32_t frame_count = 0;
+  std::vector<float> positions;  // frame-major, 3 floats per point
+  double fps = 0;                // from MDD frame times; 0 when the file does not say (PC2)
+  double start = 0;              // PC2 start frame, MDD first frame time
+};
+bool IsPointCachePath(const std::string& path);
+Status ReadPointCache(const std::string& path, PointCache* cache);
+// A rest mesh (OBJ/OFF: its faces) animated by a point cache of the same vertex count;
+// frames [begin, end) of the cache (end = 0: all). *fps (if given) receives the cache's rate.
+Status ReadPointCacheSequence(const std::string& mesh_path, const std::string& cache_path, DynamicMesh* mesh,
+                              uint32_t begin = 0, uint32_t end = 0, double* fps = nullptr);
+// Writes every frame of `mesh` as a PC2 (start frame 0, one frame per sample) or an MDD
+// (frame times g / fps seconds); atomically.
+Status WritePointCache(const std::string& path, const DynamicMesh& mesh, double fps);
+
 // A generated sequence for samples and tests (no external data): a closed surface, a sheet
 // with a boundary, several components, a non-manifold spot.
 enum class SampleShape { kBlob, kSheet, kComponents, kNonManifold };
