@@ -17,7 +17,7 @@ fail=0
 check() {  # NAME INPUT [pack options]
   local name=$1 input=$2; shift 2
   for form in fallback required; do
-    local opt=(); [ $form = required ] && opt=(--required)
+    local opt=(--fallback); [ $form = required ] && opt=(--required)
     local out=$tmp/$name-$form.glb
     if ! "$mp" pack "$input" "$@" "${opt[@]}" --quiet -o "$out" >/dev/null 2>"$tmp/err"; then
       echo "$name $form: pack failed: $(tail -1 "$tmp/err")"; fail=1; continue

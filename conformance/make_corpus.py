@@ -350,7 +350,7 @@ def build(c):
         c.add("valid", "blob-required-levels-%d" % levels, glb_bytes(j, b), "all",
               note="morphpack sample --frames 6 --resolution 4; pack --required --keep-vertex-order --levels %d"
                    " (plain indices)" % levels)
-    j, b = c.base("fallback", c.pack(blob3, "--levels", "1", "--basis", "2", "--step", "0"))
+    j, b = c.base("fallback", c.pack(blob3, "--fallback", "--levels", "1", "--basis", "2", "--step", "0"))
     c.add("valid", "blob-fallback-levels-1", glb_bytes(j, b), "all",
           note="fallback form: every decoded accessor has data (R2, R23)")
     for shape, levels in (("sheet", 2), ("components", 1), ("nonmanifold", 2)):
@@ -368,7 +368,7 @@ def build(c):
     j, b = c.base("patches", c.pack(patches, "--required", "--keep-vertex-order"))
     c.add("valid", "two-primitives-concatenation-map", glb_bytes(j, b), "all",
           note="two primitives without vertexMap: codec vertices 0..8 and 9..17 (R12)")
-    j, b = c.base("multi-fallback", c.pack(multi, "--basis", "1", "--step", "0"))
+    j, b = c.base("multi-fallback", c.pack(multi, "--fallback", "--basis", "1", "--step", "0"))
     c.add("valid", "multi-fallback", glb_bytes(j, b), "all", note="the multi input, fallback form, K = 1")
     j, b = c.base("blob-L2", None)
     for n in j["nodes"]:

@@ -276,9 +276,14 @@ const char* kPackHelp =
     "  --max-error D      smallest stream with max vertex error <= D * bounding-box diagonal\n"
     "  --basis K --step Q fixed basis size and coefficient quantization step (Q = 0: automatic)\n"
     "  --levels N         at most N decimation levels (0: none; default: encoder's choice)\n"
-    "  --required         write extensionsRequired and no fallback data (smallest file); the\n"
-    "                     triangles then go into the stream and the vertices are reordered\n"
-    "  --keep-vertex-order  with --required: keep the input's vertex order and plain indices\n"
+    "  (default)          the compressed form: extensionsRequired, no fallback data; the\n"
+    "                     triangles go into the stream and the vertices are reordered\n"
+    "  --fallback         also write the decoded animation in ordinary buffer views, for\n"
+    "                     loaders without the extension: the file is then about as large as\n"
+    "                     an uncompressed morph-target glTF of K basis vectors (chickenCrossing\n"
+    "                     0:350: 57 bpfv instead of 0.99), plus the stream\n"
+    "  --required         the default; accepted for scripts written before it was\n"
+    "  --keep-vertex-order  keep the input's vertex order and plain indices (no --fallback)\n"
     "  --fast-decode      static-table coding of the basis and coefficients (bitstream 1.2,\n"
     "                     spec A.16) and no decimation levels unless --levels is given: the\n"
     "                     same error, a stream a few percent larger that decodes about twice\n"
@@ -292,7 +297,8 @@ int CmdPack(int argc, char** argv) {
   if (!ParseArgs(argc, argv, 2,
                  {{"--out", true}, {"--frames", true}, {"--fps", true}, {"--target-kg", true},
                   {"--max-error", true}, {"--basis", true}, {"--step", true}, {"--levels", true},
-                  {"--required", false}, {"--keep-vertex-order", false}, {"--fast-decode", false}, {"--json", false},
+                  {"--required", false}, {"--fallback", false}, {"--keep-vertex-order", false},
+                  {"--fast-decode", false}, {"--json", false},
                   {"--quiet", false}, {"--jobs", true}, {"--help", false}},
                  &a, &err))
     return Usage("pack", err);
@@ -324,7 +330,10 @@ int CmdPack(int argc, char** argv) {
   if (a.has("--jobs")) return Usage("pack", "-j is for batches: -o OUTDIR/ with several inputs");
   if (!IsGltfPath(out)) return Usage("pack", "-o must end in .glb or .gltf (or be a folder ending in /): " + out);
   PackOptions po;
-  po.required = a.has("--required");
+  // The compressed form is the default, as gltfpack -c and Draco write theirs; --required is
+  // still accepted and says the same.
+  if (a.has("--required") && a.has("--fallback")) return Usage("pack", "--required and --fallback exclude each other");
+  po.required = !a.has("--fallback");
   po.keep_vertex_order = a.has("--keep-vertex-order");
   po.encoder.static_tables = a.has("--fast-decode");
   po.progress = !a.has("--quiet");

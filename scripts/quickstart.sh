@@ -10,6 +10,6 @@ cmake --build build -j2 --target morphpack
 mkdir -p out
 mp=build/gltf-tools/morphpack
 "$mp" sample -o out/sample.glb
-"$mp" pack out/sample.glb -o out/sample.packed.glb --target-kg 0.5 --required
+"$mp" pack out/sample.glb -o out/sample.packed.glb --target-kg 0.5
 "$mp" info out/sample.packed.glb
 "$mp" eval out/sample.glb out/sample.packed.glb

@@ -144,13 +144,13 @@ TEST_F(GltfTools, EveryCommandHasHelpAndExitsZero) {
   }
   EXPECT_EQ(Tool("--help").exit_code, 0);
   EXPECT_EQ(Tool("frobnicate").exit_code, 2);
-  EXPECT_EQ(Tool("pack --no-such-option x.glb -o y.glb").exit_code, 2);
+  EXPECT_EQ(Tool("pack --fallback --no-such-option x.glb -o y.glb").exit_code, 2);
 }
 
 TEST_F(GltfTools, SamplePackUnpackRoundTripWithinReportedError) {
   ASSERT_EQ(Tool("sample --frames 40 --resolution 16 -o " + Quote(P("s.glb"))).exit_code, 0);
   ExpectValid(P("s.glb"));
-  json pack = ToolJson("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.glb")));
+  json pack = ToolJson("pack --fallback --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.glb")));
   ASSERT_EQ(pack["meshes"].size(), 1u);
   double kg = pack["meshes"][0]["kgError"];
   EXPECT_LE(kg, 0.1428 + 1e-9);
@@ -182,7 +182,7 @@ TEST_F(GltfTools, SamplePackUnpackRoundTripWithinReportedError) {
 
 TEST_F(GltfTools, RequiredHasNoFallbackAndDecodesTheSame) {
   ASSERT_EQ(Tool("sample --frames 30 --resolution 12 -o " + Quote(P("s.glb"))).exit_code, 0);
-  json fb = ToolJson("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("f.glb")));
+  json fb = ToolJson("pack --fallback --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("f.glb")));
   json rq = ToolJson("pack --quiet --required " + Quote(P("s.glb")) + " -o " + Quote(P("r.glb")));
   EXPECT_LT(rq["bytes"].get<size_t>(), fb["bytes"].get<size_t>());
   json j = GltfJson(P("r.glb"));
@@ -278,7 +278,7 @@ TEST_F(GltfTools, FastDecodeWritesAStaticTableStreamWithinTheTarget) {
 
 TEST_F(GltfTools, UnpackToObjFramesKeepsVertexOrder) {
   ASSERT_EQ(Tool("sample --frames 12 --resolution 10 -o " + Quote(P("s.glb"))).exit_code, 0);
-  ASSERT_EQ(Tool("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.glb"))).exit_code, 0);
+  ASSERT_EQ(Tool("pack --fallback --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.glb"))).exit_code, 0);
   ASSERT_EQ(Tool("unpack " + Quote(P("p.glb")) + " -o " + Quote(P("frames/"))).exit_code, 0);
   size_t n = 0;
   for (auto& e : fs::directory_iterator(P("frames"))) n += e.path().extension() == ".obj";
@@ -313,7 +313,7 @@ TEST_F(GltfTools, ExtrasAndUnknownExtensionsPassThrough) {
   d["materials"] = json::array({{{"name", "m"}, {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}}}}});
   d["meshes"][0]["primitives"][0]["material"] = 0;
   WriteText(P("s.gltf"), d.dump());
-  ASSERT_EQ(Tool("pack --quiet " + Quote(P("s.gltf")) + " -o " + Quote(P("p.glb"))).exit_code, 0);
+  ASSERT_EQ(Tool("pack --fallback --quiet " + Quote(P("s.gltf")) + " -o " + Quote(P("p.glb"))).exit_code, 0);
   ASSERT_EQ(Tool("unpack " + Quote(P("p.glb")) + " -o " + Quote(P("u.gltf"))).exit_code, 0);
   for (const char* f : {"p.glb", "u.gltf"}) {
     json o = GltfJson(P(f));
@@ -340,7 +340,7 @@ TEST_F(GltfTools, PackListOfFrameFiles) {
   std::sort(files.begin(), files.end());
   std::string args;
   for (size_t i = 0; i < 4; ++i) args += " " + Quote(files[i]);
-  json pack = ToolJson("pack --quiet" + args + " -o " + Quote(P("dog.glb")));
+  json pack = ToolJson("pack --fallback --quiet" + args + " -o " + Quote(P("dog.glb")));
   EXPECT_EQ(pack["meshes"][0]["frames"], 4);
 }
 
@@ -381,7 +381,7 @@ TEST_F(GltfTools, PackEveryModelOfTheSharedData) {
       if (f.path().extension() != ".gltf" && f.path().extension() != ".glb") continue;
       std::string name = e.path().filename().string();
       std::string out = P(name + ".glb"), unp = P(name + ".unpacked.glb");
-      ToolRun r = Tool("pack --quiet " + Quote(f.path().string()) + " -o " + Quote(out));
+      ToolRun r = Tool("pack --fallback --quiet " + Quote(f.path().string()) + " -o " + Quote(out));
       ASSERT_EQ(r.exit_code, 0) << f.path() << "\n" << r.err;
       ExpectValid(out);
       r = Tool("info " + Quote(out));  // checks every rule of spec section 6
@@ -405,7 +405,7 @@ TEST_F(GltfTools, PackEveryModelOfTheSharedData) {
 TEST_F(GltfTools, AnimatedMorphSphereKeeps1876VerticesAndWelds482) {
   std::string in = ModelPath("AnimatedMorphSphere");
   SKIP_IF_MISSING(in, "AnimatedMorphSphere");
-  json pack = ToolJson("pack --quiet " + Quote(in) + " -o " + Quote(P("s.glb")));
+  json pack = ToolJson("pack --fallback --quiet " + Quote(in) + " -o " + Quote(P("s.glb")));
   EXPECT_EQ(pack["meshes"][0]["gltfVertices"], 1876);
   EXPECT_EQ(pack["meshes"][0]["weldedVertices"], 482);
   ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("u.glb"))).exit_code, 0);
@@ -427,7 +427,7 @@ TEST_F(GltfTools, AnimatedMorphSphereKeeps1876VerticesAndWelds482) {
 TEST_F(GltfTools, MorphStressTestKeepsTwoPrimitivesAndThreeClips) {
   std::string in = ModelPath("MorphStressTest");
   SKIP_IF_MISSING(in, "MorphStressTest");
-  json pack = ToolJson("pack --quiet " + Quote(in) + " -o " + Quote(P("m.glb")));
+  json pack = ToolJson("pack --fallback --quiet " + Quote(in) + " -o " + Quote(P("m.glb")));
   EXPECT_EQ(pack["meshes"][0]["primitives"], 2);
   EXPECT_EQ(pack["meshes"][0]["clips"], 3);
   json info = ToolJson("info " + Quote(P("m.glb")));
@@ -460,7 +460,7 @@ class GltfToolsHostile : public GltfTools {
   }
   // Every command that reads the file fails cleanly and writes nothing.
   void ExpectRejected(const std::string& input, const std::string& needle) {
-    ToolRun r = Tool("pack --quiet " + Quote(input) + " -o " + Quote(P("out.glb")));
+    ToolRun r = Tool("pack --fallback --quiet " + Quote(input) + " -o " + Quote(P("out.glb")));
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << "message: " << r.err;
     EXPECT_FALSE(Exists(P("out.glb")));
@@ -481,7 +481,7 @@ TEST_F(GltfToolsHostile, TruncatedGlb) {
   std::string bytes = ReadText(P("s.glb"));
   for (size_t cut : {size_t(0), size_t(11), size_t(40), bytes.size() / 2, bytes.size() - 1}) {
     WriteText(P("t.glb"), bytes.substr(0, cut));
-    ToolRun r = Tool("pack --quiet " + Quote(P("t.glb")) + " -o " + Quote(P("out.glb")));
+    ToolRun r = Tool("pack --fallback --quiet " + Quote(P("t.glb")) + " -o " + Quote(P("out.glb")));
     EXPECT_EQ(r.exit_code, 1) << "cut " << cut << ": " << r.err;
     EXPECT_NE(r.err.find("t.glb"), std::string::npos) << r.err;
     EXPECT_FALSE(Exists(P("out.glb")));
@@ -503,7 +503,7 @@ TEST_F(GltfToolsHostile, AccessorCountBeyondItsBufferView) {
   int pos = d["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
   d["accessors"][pos]["count"] = d["accessors"][pos]["count"].get<int>() * 4;
   Save(d, bin_);
-  ToolRun r = Tool("pack --quiet " + Quote(P("bad.gltf")) + " -o " + Quote(P("out.glb")));
+  ToolRun r = Tool("pack --fallback --quiet " + Quote(P("bad.gltf")) + " -o " + Quote(P("out.glb")));
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_FALSE(Exists(P("out.glb")));
 }
@@ -548,7 +548,7 @@ TEST_F(GltfToolsHostile, IndexOutOfRange) {
 
 TEST_F(GltfToolsHostile, InfoChecksTheFallbackAgainstTheStream) {
   ASSERT_EQ(Tool("sample --frames 8 --resolution 6 -o " + Quote(P("s.glb"))).exit_code, 0);
-  ASSERT_EQ(Tool("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.gltf"))).exit_code, 0);
+  ASSERT_EQ(Tool("pack --fallback --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.gltf"))).exit_code, 0);
   ASSERT_EQ(Tool("info " + Quote(P("p.gltf"))).exit_code, 0);
   json d = json::parse(ReadText(P("p.gltf")));
   std::string bin = ReadText(P("p.bin"));
@@ -571,7 +571,7 @@ TEST_F(GltfToolsHostile, InfoChecksTheFallbackAgainstTheStream) {
 TEST_F(GltfToolsHostile, RefusesToOverwriteTheInput) {
   ASSERT_EQ(Tool("sample --frames 4 --resolution 6 -o " + Quote(P("s.glb"))).exit_code, 0);
   std::string before = ReadText(P("s.glb"));
-  ToolRun r = Tool("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("s.glb")));
+  ToolRun r = Tool("pack --fallback --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("s.glb")));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_EQ(ReadText(P("s.glb")), before);
 }
@@ -624,31 +624,31 @@ class BadInputContract : public GltfTools {
 
 TEST_F(BadInputContract, MissingUnreadableAndUnwritablePaths) {
   const std::string missing = Quote(P("missing.glb"));
-  ExpectError("pack " + missing + " -o " + Quote(P("out.glb")), "missing.glb: no such file");
+  ExpectError("pack --fallback " + missing + " -o " + Quote(P("out.glb")), "missing.glb: no such file");
   ExpectError("unpack " + missing + " -o " + Quote(P("out.glb")), "missing.glb: no such file");
   ExpectError("eval " + missing + " " + missing, "missing.glb: no such file");
   ToolRun r = Tool("info " + missing);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("missing.glb"), std::string::npos) << r.err;
   fs::create_directories(P("folder.glb"));
-  ExpectError("pack " + Quote(P("folder.glb")) + " -o " + Quote(P("out.glb")), "not a regular file");
+  ExpectError("pack --fallback " + Quote(P("folder.glb")) + " -o " + Quote(P("out.glb")), "not a regular file");
   ASSERT_EQ(Tool("sample --frames 4 --resolution 6 -o " + Quote(P("s.glb"))).exit_code, 0);
-  ExpectError("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("no-such-dir/out.glb")), "no-such-dir");
+  ExpectError("pack --fallback --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("no-such-dir/out.glb")), "no-such-dir");
   EXPECT_FALSE(Exists(P("no-such-dir")));
 }
 
 TEST_F(BadInputContract, FramesTheCodecCannotUseAreErrorsNamingFileAndLine) {
   const std::string tet = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
   WriteObjFrames("zero", {"# no vertices\n", "# no vertices\n"});
-  ExpectError("pack --quiet " + Quote(P("zero")) + " -o " + Quote(P("out.glb")), "0.obj: file has no vertices");
+  ExpectError("pack --fallback --quiet " + Quote(P("zero")) + " -o " + Quote(P("out.glb")), "0.obj: file has no vertices");
   WriteObjFrames("inf", {tet, "v 0 0 0\nv 1 0 inf\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"});
-  ExpectError("pack --quiet " + Quote(P("inf")) + " -o " + Quote(P("out.glb")), "1.obj:2: coordinate is infinite");
+  ExpectError("pack --fallback --quiet " + Quote(P("inf")) + " -o " + Quote(P("out.glb")), "1.obj:2: coordinate is infinite");
   WriteObjFrames("nan", {tet, "v 0 0 0\nv 1 0 0\nv nan 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"});
-  ExpectError("pack --quiet " + Quote(P("nan")) + " -o " + Quote(P("out.glb")), "1.obj:3");
+  ExpectError("pack --fallback --quiet " + Quote(P("nan")) + " -o " + Quote(P("out.glb")), "1.obj:3");
   WriteObjFrames("faces", {tet, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"});
-  ExpectError("pack --quiet " + Quote(P("faces")) + " -o " + Quote(P("out.glb")), "1.obj");
+  ExpectError("pack --fallback --quiet " + Quote(P("faces")) + " -o " + Quote(P("out.glb")), "1.obj");
   WriteObjFrames("quad2", {tet, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n"});
-  ExpectError("pack --quiet " + Quote(P("quad2")) + " -o " + Quote(P("out.glb")), "1.obj:4");
+  ExpectError("pack --fallback --quiet " + Quote(P("quad2")) + " -o " + Quote(P("out.glb")), "1.obj:4");
 }
 
 TEST_F(BadInputContract, AwkwardButUsableMeshesPack) {
@@ -659,13 +659,13 @@ TEST_F(BadInputContract, AwkwardButUsableMeshesPack) {
                      "\nv 0 1 0\nv 0 0 1\nv 0 -1 0\nf 1 3 2\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nf 1 1 2\nf 1 2 5\n");
   }
   WriteObjFrames("odd", frames);
-  ToolRun r = Tool("pack --quiet " + Quote(P("odd")) + " -o " + Quote(P("odd.glb")));
+  ToolRun r = Tool("pack --fallback --quiet " + Quote(P("odd")) + " -o " + Quote(P("odd.glb")));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   ExpectValid(P("odd.glb"));
   r = Tool("eval " + Quote(P("odd")) + " " + Quote(P("odd.glb")) + " --json");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   WriteObjFrames("single", {frames[0]});
-  r = Tool("pack --quiet " + Quote(P("single")) + " -o " + Quote(P("single.glb")));
+  r = Tool("pack --fallback --quiet " + Quote(P("single")) + " -o " + Quote(P("single.glb")));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   ExpectValid(P("single.glb"));
 }
@@ -677,14 +677,14 @@ TEST_F(BadInputContract, MeshesWithoutMorphAnimationOrTrianglesPassThroughWithAW
   json lines = d;
   lines["meshes"][0]["primitives"][0]["mode"] = 1;
   WriteText(P("lines.gltf"), lines.dump());
-  ToolRun r = Tool("pack --quiet " + Quote(P("lines.gltf")) + " -o " + Quote(P("lines.glb")));
+  ToolRun r = Tool("pack --fallback --quiet " + Quote(P("lines.gltf")) + " -o " + Quote(P("lines.glb")));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("primitives[0]: mode 1 is not TRIANGLES"), std::string::npos) << r.err;
   EXPECT_FALSE(GltfJson(P("lines.glb")).contains("extensionsUsed"));
   json still = d;
   still["animations"] = json::array();
   WriteText(P("still.gltf"), still.dump());
-  r = Tool("pack --quiet " + Quote(P("still.gltf")) + " -o " + Quote(P("still.glb")));
+  r = Tool("pack --fallback --quiet " + Quote(P("still.gltf")) + " -o " + Quote(P("still.glb")));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("no mesh with morph-target animation"), std::string::npos) << r.err;
   ExpectValid(P("still.glb"));
@@ -750,7 +750,7 @@ TEST_F(GltfTools, PackReadsAnObjRestMeshWithAPointCacheAndUnpackWritesOne) {
     const std::string cache = P(std::string("s.") + ext), packed = P(std::string("p-") + ext + ".glb");
     ToolRun u = Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(cache));
     ASSERT_EQ(u.exit_code, 0) << u.err;
-    ToolRun r = Tool("pack " + Quote(P("frames/frame0000.obj")) + " " + Quote(cache) + " -o " + Quote(packed) +
+    ToolRun r = Tool("pack --fallback " + Quote(P("frames/frame0000.obj")) + " " + Quote(cache) + " -o " + Quote(packed) +
                      " --target-kg 0.3 --quiet");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     json e = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(packed));
@@ -768,7 +768,7 @@ TEST_F(GltfTools, PackAnimatesAStaticGltfWithAPointCacheKeepingItsMaterial) {
   ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("frames/"))).exit_code, 0);
   ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("s.mdd"))).exit_code, 0);
   WriteStaticGltf(P("frames/frame0000.obj"), P("rest.gltf"));
-  ToolRun r = Tool("pack " + Quote(P("rest.gltf")) + " " + Quote(P("s.mdd")) + " -o " + Quote(P("p.glb")) +
+  ToolRun r = Tool("pack --fallback " + Quote(P("rest.gltf")) + " " + Quote(P("s.mdd")) + " -o " + Quote(P("p.glb")) +
                    " --target-kg 0.3 --frames 2:9 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   json j = GltfJson(P("p.glb"));
@@ -778,7 +778,7 @@ TEST_F(GltfTools, PackAnimatesAStaticGltfWithAPointCacheKeepingItsMaterial) {
   // A cache of another vertex count names both counts; nothing is written.
   ASSERT_EQ(Tool("sample -o " + Quote(P("small.glb")) + " --frames 4 --resolution 3").exit_code, 0);
   ASSERT_EQ(Tool("unpack " + Quote(P("small.glb")) + " -o " + Quote(P("small.pc2"))).exit_code, 0);
-  r = Tool("pack " + Quote(P("rest.gltf")) + " " + Quote(P("small.pc2")) + " -o " + Quote(P("q.glb")));
+  r = Tool("pack --fallback " + Quote(P("rest.gltf")) + " " + Quote(P("small.pc2")) + " -o " + Quote(P("q.glb")));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("rest.gltf"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("point cache's point count"), std::string::npos) << r.err;
@@ -791,11 +791,11 @@ TEST_F(GltfTools, ABrokenPointCacheIsAnErrorNamingTheFieldAndWritesNothing) {
   ASSERT_EQ(Tool("unpack " + Quote(P("s.glb")) + " -o " + Quote(P("s.pc2"))).exit_code, 0);
   std::string bytes = ReadText(P("s.pc2"));
   WriteText(P("cut.pc2"), bytes.substr(0, bytes.size() - 5));
-  ToolRun r = Tool("pack " + Quote(P("frames/frame0000.obj")) + " " + Quote(P("cut.pc2")) + " -o " + Quote(P("o.glb")));
+  ToolRun r = Tool("pack --fallback " + Quote(P("frames/frame0000.obj")) + " " + Quote(P("cut.pc2")) + " -o " + Quote(P("o.glb")));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("cut.pc2: PC2 header"), std::string::npos) << r.err;
   EXPECT_FALSE(Exists(P("o.glb")));
-  r = Tool("pack " + Quote(P("s.pc2")) + " -o " + Quote(P("o.glb")));
+  r = Tool("pack --fallback " + Quote(P("s.pc2")) + " -o " + Quote(P("o.glb")));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("rest mesh first"), std::string::npos) << r.err;
   EXPECT_FALSE(Exists(P("o.glb")));
@@ -813,7 +813,7 @@ TEST_F(GltfTools, ABatchPacksTheGoodFilesNamesTheBrokenOnesAndExitsNonZero) {
   WriteText(P("garbage.gltf"), "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [{\"primitives\": [{\"attributes\": {\"POSITION\": 7}}]}]");
   const std::string inputs = Quote(P("a.glb")) + " " + Quote(P("cut.glb")) + " " + Quote(P("b.gltf")) + " " +
                              Quote(P("missing.glb")) + " " + Quote(P("frames")) + " " + Quote(P("garbage.gltf"));
-  ToolRun r = Tool("pack " + inputs + " -o " + Quote(P("out/")) + " -j 2 --target-kg 0.5 --json");
+  ToolRun r = Tool("pack --fallback " + inputs + " -o " + Quote(P("out/")) + " -j 2 --target-kg 0.5 --json");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   json s = json::parse(r.out);
   ASSERT_EQ(s["files"].size(), 6u);
@@ -846,11 +846,11 @@ TEST_F(GltfTools, ABatchRefusesTwoInputsThatWouldWriteOneOutput) {
   ASSERT_EQ(Tool("sample -o " + Quote(P("a.glb")) + " --frames 4").exit_code, 0);
   fs::create_directories(P("x"));
   fs::copy_file(P("a.glb"), P("x/a.glb"));
-  ToolRun r = Tool("pack " + Quote(P("a.glb")) + " " + Quote(P("x/a.glb")) + " -o " + Quote(P("out/")));
+  ToolRun r = Tool("pack --fallback " + Quote(P("a.glb")) + " " + Quote(P("x/a.glb")) + " -o " + Quote(P("out/")));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("would both write"), std::string::npos) << r.err;
   EXPECT_FALSE(Exists(P("out/a.glb")));
-  EXPECT_EQ(Tool("pack " + Quote(P("a.glb")) + " -o " + Quote(P("o.glb")) + " -j 2").exit_code, 2);
+  EXPECT_EQ(Tool("pack --fallback " + Quote(P("a.glb")) + " -o " + Quote(P("o.glb")) + " -j 2").exit_code, 2);
 }
 
 TEST_F(GltfTools, PackRefusesAnIndexThatPointsNowhereAnywhereInTheFile) {
@@ -868,9 +868,29 @@ TEST_F(GltfTools, PackRefusesAnIndexThatPointsNowhereAnywhereInTheFile) {
   for (size_t i = 0; i < cases.size(); ++i) {
     const std::string in = P("bad" + std::to_string(i) + ".gltf");
     WriteText(in, cases[i].first);
-    ToolRun r = Tool("pack --quiet " + Quote(in) + " -o " + Quote(P("out.glb")));
+    ToolRun r = Tool("pack --fallback --quiet " + Quote(in) + " -o " + Quote(P("out.glb")));
     EXPECT_EQ(r.exit_code, 1) << cases[i].first;
     EXPECT_NE(r.err.find(in + ": " + cases[i].second), std::string::npos) << r.err;
     EXPECT_FALSE(Exists(P("out.glb")));
   }
+}
+
+// pack's default is the compressed form (extensionsRequired, no fallback); --fallback adds
+// the decoded form; --required is still accepted and changes nothing.
+TEST_F(GltfTools, PackWritesTheCompressedFormByDefaultAndTheFallbackOnRequest) {
+  ASSERT_EQ(Tool("sample -o " + Quote(P("s.glb")) + " --frames 10").exit_code, 0);
+  json d = ToolJson("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("d.glb")));
+  json r = ToolJson("pack --quiet --required " + Quote(P("s.glb")) + " -o " + Quote(P("r.glb")));
+  json f = ToolJson("pack --quiet --fallback " + Quote(P("s.glb")) + " -o " + Quote(P("f.glb")));
+  EXPECT_TRUE(d["required"].get<bool>());
+  EXPECT_FALSE(f["required"].get<bool>());
+  EXPECT_EQ(ReadText(P("d.glb")), ReadText(P("r.glb")));
+  json jd = GltfJson(P("d.glb")), jf = GltfJson(P("f.glb"));
+  ASSERT_TRUE(jd.contains("extensionsRequired"));
+  EXPECT_EQ(jd["extensionsRequired"][0], "EXT_morph_pca_compression");
+  EXPECT_FALSE(jf.contains("extensionsRequired"));
+  EXPECT_LT(d["bytes"].get<size_t>() * 5, f["bytes"].get<size_t>());
+  ToolRun both = Tool("pack --quiet --required --fallback " + Quote(P("s.glb")) + " -o " + Quote(P("x.glb")));
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_FALSE(Exists(P("x.glb")));
 }
