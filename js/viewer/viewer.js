@@ -5,7 +5,7 @@
 // from memory and held at that section).
 //
 // Query parameters: url=FILE, t=SECONDS (start paused at that time), clip=INDEX, level=L,
-// paused=1. window.viewer exposes load(), setTime(), render() and `ready` for tests.
+// paused=1, grid=0 (no ground grid). window.viewer exposes load(), setTime(), render() and `ready` for tests.
 
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -337,6 +337,7 @@ function frameCamera() {
   controls.target.copy(sphere.center);
   controls.update();
   if (grid) scene.remove(grid);
+  if (params.get('grid') === '0') return;
   grid = new THREE.GridHelper(r * 6, 24, 0x3a3d44, 0x2b2e33);
   grid.position.set(sphere.center.x, box.min.y, sphere.center.z);
   scene.add(grid);
@@ -496,6 +497,7 @@ window.viewer = {
   frameCamera,
   camera,
   controls,
+  renderer,
 };
 
 requestAnimationFrame(frame);

@@ -41,7 +41,7 @@ export function importMap() {
   };
 }
 
-function shellPage() {
+export function shellPage() {
   return `<!doctype html>
 <html><head><meta charset="utf-8"><title>morphpack browser test</title>
 <script type="importmap">${JSON.stringify(importMap())}</script>
@@ -55,7 +55,7 @@ runFromQuery(new URLSearchParams(location.search));
 }
 
 /** Starts the server the tests (and the benchmark) use. */
-export async function startTestServer(log) {
+export async function startTestServer(log, extraRoutes = {}) {
   fs.mkdirSync(CACHE, { recursive: true });
   return startServer({
     mounts: {
@@ -66,6 +66,7 @@ export async function startTestServer(log) {
       '/cache/': CACHE,
     },
     routes: {
+      ...extraRoutes,
       '/__upload': (req, res, url) => {
         if (req.method !== 'POST') {
           res.writeHead(405);
