@@ -110,26 +110,28 @@ async function compile(source) {
   throw new TypeError('morphpack: instantiate() takes a URL, a Response, bytes or a WebAssembly.Module');
 }
 
-function install(module, instance) {
+function install(module, instance, why = 'instantiate() replaced the decoder') {
   instance.exports._initialize();
-  if (wasm) invalidateStreams();
+  if (wasm) invalidateStreams(`${why}; the stream is lost`);
   wasm = { module, instance, exports: instance.exports, generation: ++generation };
   committed = 0;
 }
+
+const TRAPPED = "the decoder's memory was reset after an allocation failure";
 
 // After a trap (an allocation the engine refused, mid-call) the instance's heap cannot be
 // trusted: a fresh one replaces it and every stream of the old one is dead.
 function replaceAfterTrap() {
   const module = wasm.module;
   try {
-    install(module, new WebAssembly.Instance(module, {}));
+    install(module, new WebAssembly.Instance(module, {}), TRAPPED);
   } catch (e) {
     // Synchronous instantiation refused (some browsers' main threads): asynchronously.
     const old = wasm;
-    invalidateStreams();
+    invalidateStreams(`${TRAPPED}; the stream is lost`);
     wasm = null;
     readyPromise = WebAssembly.instantiate(module, {}).then((instance) => {
-      if (wasm === null || wasm === old) install(module, instance);
+      if (wasm === null || wasm === old) install(module, instance, TRAPPED);
     });
   }
 }
@@ -137,8 +139,8 @@ function replaceAfterTrap() {
 const liveStreams = new Set();
 let committed = 0; // bytes estimated for the live streams
 
-function invalidateStreams() {
-  for (const s of liveStreams) s._lost();
+function invalidateStreams(reason) {
+  for (const s of liveStreams) s._lost(reason);
   liveStreams.clear();
   committed = 0;
 }
@@ -253,8 +255,6 @@ function mib(n) {
 // ---------------------------------------------------------------------------------------
 // Streams.
 
-const SECTION_HEADER = 1;
-
 function sectionName(info, sectionsDone) {
   const extra = info.hasConnectivity ? 1 : 0;
   if (sectionsDone === 0) return 'HEADER';
@@ -285,9 +285,9 @@ export class MorphpackStream {
     return wasm.exports;
   }
 
-  _lost() {
+  _lost(reason = "the decoder's memory was reset; the stream is lost") {
     this._ptr = 0;
-    this._lostReason = "the decoder's memory was reset after an allocation failure; the stream is lost";
+    this._lostReason = reason;
   }
 
   _check(r, section) {

@@ -235,7 +235,8 @@ test('a trap (an allocation the engine refuses) is MPK_ERROR_MEMORY; the decoder
   const e = expectError(() => finish(old, c, 1), [R.MPK_ERROR_MEMORY], 'decode with no memory left');
   assert.match(e.message, /trapped/);
   // The instance was replaced: the old stream is lost, a new one decodes.
-  expectError(() => old.getQuantized(), [R.MPK_ERROR_ARGUMENT], 'a stream of the old instance');
+  const lost = expectError(() => old.getQuantized(), [R.MPK_ERROR_ARGUMENT], 'a stream of the old instance');
+  assert.match(lost.message, /allocation failure; the stream is lost/);
   old.dispose();
   const s = MorphpackDecoder.createStream(c.sections[0], c.triangles);
   assert.deepEqual(finish(s, c, 1), vectors[0].quantized);
