@@ -21,8 +21,9 @@ using namespace morphpack;
 
 // Out-of-memory handling. With C++ exceptions, an allocation failure is caught and returned
 // as MPK_ERROR_MEMORY. Without them (the WebAssembly build: the wasm32 libc++abi has no
-// __cxa_throw) a failed allocation aborts, so a loader there must bound the memory a stream
-// needs from its header before decoding (js/morphpack_decoder.js does).
+// __cxa_throw) a failed allocation stops the program (lib/wasm/allocation.cpp makes it trap),
+// so a loader there bounds the memory a stream needs from its header before decoding
+// (js/morphpack_decoder.js does).
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
 #define MPK_TRY try
 #define MPK_CATCH_BAD_ALLOC catch (const std::bad_alloc&)
