@@ -110,32 +110,6 @@ export function maxAbsTrackValue(clip) {
   return m;
 }
 
-/** KG error (spec section 10): 100 ||A - B|| / ||A - E(A)||, accumulated frame by frame in f64. */
-export class KgAccumulator {
-  constructor() {
-    this.num = 0;
-    this.den = 0;
-  }
-  add(ref, cand) {
-    const n = ref.length / 3;
-    const c = [0, 0, 0];
-    for (let i = 0; i < n; i++) for (let a = 0; a < 3; a++) c[a] += ref[3 * i + a];
-    for (let a = 0; a < 3; a++) c[a] /= n;
-    for (let i = 0; i < n; i++) {
-      for (let a = 0; a < 3; a++) {
-        const r = ref[3 * i + a];
-        const d = r - cand[3 * i + a];
-        const e = r - c[a];
-        this.num += d * d;
-        this.den += e * e;
-      }
-    }
-  }
-  get value() {
-    return (100 * Math.sqrt(this.num)) / Math.sqrt(this.den);
-  }
-}
-
 /** A renderer on a fresh canvas of the given size. */
 export function makeRenderer(width = 640, height = 480, options = {}) {
   const canvas = document.createElement('canvas');
