@@ -14,6 +14,8 @@ DEB_PACKAGES=(
   clang libclang-rt-14-dev
   # The WebAssembly decoder (scripts/build-wasm.sh): clang 14's wasm32-wasi target, wasm-opt.
   wasi-libc libc++-14-dev-wasm32 libc++abi-14-dev-wasm32 libclang-rt-14-dev-wasm32 lld-14 binaryen
+  # The browser tests of js/ (headless, driven by playwright-core from npm without a download).
+  chromium
 )
 
 missing=()
