@@ -1,10 +1,16 @@
 # Conformance: decoder vectors (spec A.13); the extension validator comes with issue 4.
+# The coverage analysis of the vectors replays GROUPING and the coarse traversal with the
+# library's shared code (lib/src/common), as the decoder runs them; JSON through nlohmann_json.
+find_package(nlohmann_json 3 REQUIRED)
 add_library(morphpack_conformance STATIC vectors.cpp)
-target_include_directories(morphpack_conformance PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(morphpack_conformance PUBLIC morphpack_decoder)
+target_include_directories(morphpack_conformance PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+target_link_libraries(morphpack_conformance PUBLIC morphpack_decoder nlohmann_json::nlohmann_json)
 target_compile_options(morphpack_conformance PRIVATE ${MORPHPACK_WARNINGS})
 
-add_executable(make_vectors make_vectors.cpp)
+# make_vectors: the encoder's vectors, and streams written section by section from a plan
+# (stream_writer.cpp) where the encoder cannot force a decoder path.
+add_executable(make_vectors make_vectors.cpp stream_writer.cpp)
+target_include_directories(make_vectors PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_link_libraries(make_vectors PRIVATE morphpack_conformance morphpack_encoder morphpack_io morphpack_metrics)
 target_compile_options(make_vectors PRIVATE ${MORPHPACK_WARNINGS})
 

@@ -24,6 +24,15 @@ target_include_directories(test_codec PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 # Decoder conformance vectors (conformance/vectors, spec A.13)
 morphpack_test(test_conformance_vectors test_conformance_vectors.cpp)
 target_link_libraries(test_conformance_vectors PRIVATE morphpack_conformance)
+# Regenerating the vectors gives the committed bytes, every file (the vectors of versions 1.0 ..
+# 1.2 must never change). Release builds only: the encoder's floating point is what the
+# committed files were made with; other optimisation levels may round differently.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND TARGET make_vectors)
+  add_test(NAME ConformanceVectors.RegeneratingGivesTheCommittedBytes
+           COMMAND sh -c "rm -rf \"$1\" && \"$0\" \"$1\" > /dev/null && diff -r \"$1\" \"$2\""
+                   $<TARGET_FILE:make_vectors> ${CMAKE_CURRENT_BINARY_DIR}/regenerated_vectors
+                   ${PROJECT_SOURCE_DIR}/conformance/vectors)
+endif()
 
 # Frame-sequence I/O and metrics (lib/src/io, lib/src/metrics)
 morphpack_test(test_io_metrics test_io.cpp test_metrics.cpp)

@@ -7,7 +7,9 @@
 #include <random>
 
 #include "common/bitstream.h"
+#include "common/coefficient_coder.h"
 #include "common/crc32.h"
+#include "common/range_coder.h"
 #include "morphpack/encoder.hpp"
 #include "morphpack/io.hpp"
 #include "morphpack/morphpack.h"
@@ -253,4 +255,70 @@ TEST(DecoderRobustness, AFailedLevelSectionLeavesTheCoefficientsAsTheyWere) {
     EXPECT_EQ(quantized(d.get()), expected) << "section " << which;
   }
   EXPECT_GE(level_sections, 1u);  // the fixture asks for up to 3 levels
+}
+
+// K = 0 is valid (spec A.1.1) and so is a LEVEL correction alpha = 1 .. 4 (A.8.3): with no
+// coefficient there is nothing to correct. The curvature correction's Laplacian cache divided
+// by K, so such a stream crashed the decoder (SIGFPE; found by the conformance vector k0).
+TEST(DecoderRobustness, NoBasisVectorsAndACurvatureCorrectionDecode) {
+  // The octahedron of spec A.6.3; step 1 removes vertex 0 (bit 1), keeps vertex 5 (bit 0).
+  const std::vector<uint32_t> tri = {0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 1, 5, 2, 1, 5, 3, 2, 5, 4, 3, 5, 1, 4};
+  StreamHeader h;
+  h.vertex_count = 6;
+  h.triangle_count = 8;
+  h.frame_count = 2;
+  h.basis_count = 0;
+  h.level_count = 1;
+  h.step = 0.25f;
+  h.level_vertex_counts = {1};
+  std::vector<std::vector<uint8_t>> sections = {WriteHeaderSection(h)};
+  ByteWriter basis;
+  basis.F32(0.5f);
+  basis.U8(0);
+  {
+    std::vector<uint8_t> values;
+    RangeEncoder enc(&values);
+    IntegerContext ctx;  // vector class 0, previous class 0: the mean's values, all 0 but one
+    for (int i = 0; i < 6; ++i) EncodeInteger(&enc, &ctx, i == 3 ? 5 : 0);
+    enc.Finish();
+    basis.Append(values);
+  }
+  sections.push_back(FrameSection(kSectionBasis, 0, basis.bytes));
+  {
+    std::vector<uint8_t> bits;
+    RangeEncoder enc(&bits);
+    BitModel models[kGroupingContexts];
+    enc.Encode(&models[GroupingContext(1, 4)], 1);
+    enc.Encode(&models[GroupingContext(1, 4)], 0);
+    enc.Finish();
+    sections.push_back(FrameSection(kSectionGrouping, 0, bits));
+  }
+  std::vector<uint8_t> empty;
+  {
+    RangeEncoder enc(&empty);
+    enc.Finish();
+  }
+  sections.push_back(FrameSection(kSectionCoarse, 0, empty));
+  for (uint8_t alpha = 0; alpha <= 4; ++alpha) {
+    SCOPED_TRACE(int(alpha));
+    ByteWriter level;
+    level.U8(alpha);
+    level.Append(empty);
+    mpk_decoder* d = nullptr;
+    ASSERT_EQ(mpk_decoder_create(sections[0].data(), sections[0].size(), tri.data(), tri.size(), &d), MPK_OK);
+    std::unique_ptr<mpk_decoder, void (*)(mpk_decoder*)> guard(d, mpk_decoder_destroy);
+    for (size_t i = 1; i < sections.size(); ++i) {
+      ASSERT_EQ(mpk_decoder_add_section(d, sections[i].data(), sections[i].size()), MPK_OK) << mpk_decoder_last_message(d);
+    }
+    const auto level_section = FrameSection(kSectionLevel, 1, level.bytes);
+    ASSERT_EQ(mpk_decoder_add_section(d, level_section.data(), level_section.size()), MPK_OK) << mpk_decoder_last_message(d);
+    EXPECT_EQ(mpk_decoder_levels_refined(d), 1u);
+    // Every vertex follows the mean: x of frame 1 is 5 * 0.5.
+    float xyz[18];
+    ASSERT_EQ(mpk_decoder_get_positions(d, 1, xyz, 3), MPK_OK);
+    for (int v = 0; v < 6; ++v) {
+      EXPECT_EQ(xyz[3 * v], 0.0f);
+      EXPECT_EQ(xyz[3 * v + 1], 2.5f);
+    }
+  }
 }

@@ -299,7 +299,8 @@ const int64_t* LevelLaplacians::Row(uint32_t u) {
 
 void PredictLevel(const uint32_t* link, uint32_t link_size, const int32_t* q, uint32_t K, LevelLaplacians* laplacians,
                   int alpha, int64_t* out) {
-  if (alpha == 0) {
+  // K = 0 (spec A.1.1) predicts nothing; LevelLaplacians::Row divides by K.
+  if (alpha == 0 || K == 0) {
     PredictAverage(link, link_size, q, K, out);
     return;
   }
