@@ -628,44 +628,14 @@ int main(int argc, char** argv) {
     }
   }
 
-  // The manifest of the valid vectors: coverage measured from the bytes, triangle hashes.
-  Json manifest;
-  manifest["format"] = "morphpack decoder vectors 1";
-  Json list = Json::array();
-  for (const ValidVector& v : valid) {
-    std::ifstream f(out + "/" + v.name + ".mpk", std::ios::binary);
-    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    Json covers;
-    Status st = AnalyzeCoverage(bytes, &covers);
-    if (!st.ok()) Die(v.name + ": coverage: " + st.message);
-    VectorExtras x;
-    st = ComputeExtras(bytes, &x);
-    if (!st.ok()) Die(v.name + ": " + st.message);
-    Json e;
-    e["name"] = v.name;
-    e["madeBy"] = v.made_by;
-    e["covers"] = covers;
-    Json mh = Json::array(), mc = Json::array();
-    for (size_t i = 0; i < x.mesh_hashes.size(); ++i) {
-      mh.push_back(Hex64(x.mesh_hashes[i]));
-      mc.push_back(x.mesh_triangle_counts[i]);
-    }
-    e["meshTriangleCounts"] = mc;
-    e["meshTrianglesHashFnv1a64"] = mh;
-    e["indicesHashFnv1a64"] = Hex64(x.indices_hash);
-    e["basisHashFnv1a64"] = Hex64(x.basis_hash);
-    list.push_back(e);
-  }
-  manifest["vectors"] = list;
-
   // ---- Invalid vectors ---------------------------------------------------------------
   auto read = [&](const std::string& name) {
     std::ifstream f(out + "/" + name + ".mpk", std::ios::binary);
     return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   };
-  // Bases: small valid vectors of each version. A (1.0, two levels, container version 1),
-  // C (1.1), S (1.2 with CONNECTIVITY), S0 (1.2 without: container version 1).
-  const std::string A = "soup", C = "soup-connectivity", S = "soup-static", S0 = "components-0-levels-static";
+  // Bases: small valid vectors of each version, two levels each: A (1.0, container version
+  // 1), C (1.1), S (1.2 with CONNECTIVITY).
+  const std::string A = "soup", C = "soup-connectivity", S = "soup-static";
   std::vector<Invalid> inv;
   auto add = [&](const std::string& name, const std::string& rule, int spec_result, const std::string& base,
                  const std::string& what, const std::function<void(Parts*)>& edit) {
@@ -682,7 +652,7 @@ int main(int argc, char** argv) {
   // Positions of sections in the bases: 0 HEADER, [1 CONNECTIVITY], BASIS, GROUPING, COARSE,
   // LEVEL n .. LEVEL 1.
   const size_t aB = 1, aG = 2, aC = 3, aL = 4;  // A: n = 2, LEVEL 2 at 4, LEVEL 1 at 5
-  const size_t cX = 1, sB = 2, sC = 4, sL = 5;
+  const size_t cX = 1, sB = 2;  // C and S: CONNECTIVITY at 1; S: BASIS at 2
 
   // A.2 stream structure and framing.
   add("A.2-1-basis-typed-grouping", "A.2-1", MPK_ERROR_ORDER, A, "the BASIS section's type byte set to 3 (GROUPING)",
@@ -841,7 +811,6 @@ int main(int argc, char** argv) {
     // A coarse vertex (one not removed) and a vertex of level 1.
     std::vector<uint8_t> removed(plan.vertex_count, 0);
     {
-      Json covers;
       // The vertices removed by the written plan: from the replay of its grouping.
       DecimationMesh m(plan.vertex_count, ws.triangles.data(), ws.triangles.size() / 3);
       LevelRecord r1;
@@ -850,14 +819,14 @@ int main(int argc, char** argv) {
       for (uint32_t v : r1.vertices) removed[v] = 1;
       StreamPlan pc = plan;
       uint32_t coarse_v = 0;
-      // The last vertex of the traversal order is not a reference of anything decoded before it.
+      // A vertex of LEVEL 1 (the last section) and the first coarse vertex left: the decoder meets
+      // each bound violation at that vertex, after every other section decoded.
       pc.q[size_t(r1.vertices.front()) * 4 + 1] = (1 << 24) + 1;
       WrittenStream w1;
       if (!WriteStream(pc, &w1).ok()) Die("A.8-1 level");
       inv.push_back({"A.8-1-level-coefficient", "A.8-1",
                      "one coefficient of a vertex of LEVEL 1 written as 2^24 + 1 (prediction plus residual)", W,
                      w1.container, MPK_ERROR_CORRUPT});
-      (void)covers;
       for (uint32_t v = 0; v < plan.vertex_count; ++v) {
         if (!removed[v]) {
           coarse_v = v;
@@ -1010,10 +979,6 @@ int main(int argc, char** argv) {
     zero_freq.Put(1, 1);
     zero_freq.Put(3, 16);
     zero_freq.Put(0, 12);
-    Bits full_freq;
-    full_freq.Put(1, 1);
-    full_freq.Put(3, 16);
-    full_freq.Put(4096 - 1, 12);  // then token 1 would get 1: allowed; 4095 + ... fine
     Bits over;
     over.Put(1, 1);
     over.Put(7, 16);
@@ -1033,7 +998,6 @@ int main(int argc, char** argv) {
     basis_static("A.16-3-tables-cut", "A.16-3", MPK_ERROR_TRUNCATED,
                  "BASIS tables part of 1 byte: context 0 present, its mask missing",
                  [&](const std::vector<uint8_t>&) { return StaticPayload(cut.bytes, st, {}); });
-    (void)full_freq;
     // tsize one byte too large / a padding bit set: the valid tables of S, re-read.
     basis_static("A.16-3-tsize", "A.16-3", MPK_ERROR_CORRUPT, "BASIS tables part with a zero byte appended (tsize + 1)",
                  [](const std::vector<uint8_t>& r) {
@@ -1107,9 +1071,6 @@ int main(int argc, char** argv) {
                    return pl;
                  });
   }
-  (void)sC;
-  (void)sL;
-  (void)S0;
 
   // The valid twins of the crafted static-table payloads are valid streams (their decoding
   // is checked here, not written): all values 0; token 1 only with 24 sign bits.
@@ -1168,16 +1129,18 @@ int main(int argc, char** argv) {
   ij["unreachable"] = unreached;
   if (!WriteText(out + "/invalid.json", ij.dump(2) + "\n")) Die("cannot write invalid.json");
 
-  // The manifest gets the bases written above too.
+  // The manifest of the valid vectors: coverage measured from the bytes, triangle hashes.
+  Json manifest;
+  manifest["format"] = "morphpack decoder vectors 1";
+  manifest["vectors"] = Json::array();
   for (const ValidVector& v : valid) {
-    bool listed = false;
-    for (const auto& e : manifest["vectors"]) listed = listed || e["name"] == v.name;
-    if (listed) continue;
-    std::vector<uint8_t> bytes = read(v.name);
+    const std::vector<uint8_t> bytes = read(v.name);
     Json covers;
-    if (!AnalyzeCoverage(bytes, &covers).ok()) Die(v.name + ": coverage");
+    Status st = AnalyzeCoverage(bytes, &covers);
+    if (!st.ok()) Die(v.name + ": coverage: " + st.message);
     VectorExtras x;
-    if (!ComputeExtras(bytes, &x).ok()) Die(v.name + ": extras");
+    st = ComputeExtras(bytes, &x);
+    if (!st.ok()) Die(v.name + ": " + st.message);
     Json e;
     e["name"] = v.name;
     e["madeBy"] = v.made_by;
