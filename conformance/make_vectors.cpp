@@ -779,6 +779,10 @@ int main(int argc, char** argv) {
       [&](Parts* p) { SetPayloadF32(p, aB, 10, 0.0f); });
   add("A.5-2-step-nan", "A.5-2", MPK_ERROR_CORRUPT, A, "step of the mean (i = 0) set to NaN",
       [&](Parts* p) { SetPayloadF32(p, aB, 0, std::nanf("")); });
+  add("A.5-2-step-negative", "A.5-2", MPK_ERROR_CORRUPT, A, "step of basis vector 3 (i = 4) set to -1",
+      [&](Parts* p) { SetPayloadF32(p, aB, 20, -1.0f); });
+  add("A.5-2-step-infinity", "A.5-2", MPK_ERROR_CORRUPT, A, "step of basis vector 0 (i = 1) set to infinity",
+      [&](Parts* p) { SetPayloadF32(p, aB, 5, INFINITY); });
   add("A.5-3-order-3", "A.5-3", MPK_ERROR_CORRUPT, A, "predictor order of basis vector 0 (i = 1) set to 3",
       [&](Parts* p) { SetPayloadByte(p, aB, 9, 3); });
   {
@@ -1044,6 +1048,12 @@ int main(int argc, char** argv) {
                    s17.push_back(0);
                    return StaticPayload(none.bytes, s17, {});
                  });
+    basis_static("A.16-6-rsize-14", "A.16-6", MPK_ERROR_CORRUPT, "BASIS: all values 0, a rANS part of 14 bytes",
+                 [&](const std::vector<uint8_t>&) {
+                   auto s14 = st;
+                   s14.resize(14);
+                   return StaticPayload(none.bytes, s14, {});
+                 });
     basis_static("A.16-6-final-state", "A.16-6", MPK_ERROR_CORRUPT,
                  "BASIS: all values 0 (no state changes), state x[0] = 2^16 + 1 at the end",
                  [&](const std::vector<uint8_t>&) { return StaticPayload(none.bytes, States((1u << 16) + 1), {}); });
@@ -1071,6 +1081,29 @@ int main(int argc, char** argv) {
                    return pl;
                  });
   }
+
+  // The same rules in COARSE and LEVEL payloads of S (C = 64; LEVEL after its correction byte).
+  const size_t sC = 4, sL = 5;  // S: COARSE at 4, LEVEL 2 at 5
+  add("A.16-1-level-short", "A.16-1", MPK_ERROR_TRUNCATED, S,
+      "LEVEL 2: the correction byte and the first 7 bytes of its static-table payload", [&](Parts* p) {
+        auto pl = Payload(p->sections[sL]);
+        pl.resize(8);
+        ReplacePayload(p, sL, pl);
+      });
+  add("A.16-6-coarse-initial-state", "A.16-6", MPK_ERROR_CORRUPT, S,
+      "COARSE: the first rANS state x[0] set to 2^16 - 1", [&](Parts* p) {
+        auto pl = Payload(p->sections[sC]);
+        PutU32(&pl, 8 + U32At(pl, 0), (1u << 16) - 1);
+        ReplacePayload(p, sC, pl);
+      });
+  add("A.16-7-level-words-left", "A.16-7", MPK_ERROR_TRAILING, S,
+      "LEVEL 2: a zero word inserted at the end of the rANS part (rsize + 2)", [&](Parts* p) {
+        auto pl = Payload(p->sections[sL]);
+        const uint32_t ts = U32At(pl, 1), rs = U32At(pl, 5);
+        pl.insert(pl.begin() + std::ptrdiff_t(1 + 8 + ts + rs), {0, 0});
+        PutU32(&pl, 5, rs + 2);
+        ReplacePayload(p, sL, pl);
+      });
 
   // The valid twins of the crafted static-table payloads are valid streams (their decoding
   // is checked here, not written): all values 0; token 1 only with 24 sign bits.
