@@ -10,12 +10,12 @@
 // here (hubs, a split face, degenerate and duplicate triangles, a single triangle) or, where
 // the encoder cannot force a path (predictor orders, alpha = 1, K = 0, subnormal steps,
 // degree-3 removals), written section by section from a plan (stream_writer.cpp).
-// manifest.json lists every valid vector with the decoder paths it covers (measured from its
+// manifests/valid.json lists every valid vector with the decoder paths it covers (measured from its
 // bytes, vectors.cpp AnalyzeCoverage) and the hashes of its triangles after every prefix.
 //
 // Invalid vectors. invalid/NAME.mpk, each a valid vector with the smallest change that
 // breaks one rule of spec/bitstream.md or spec/connectivity.md (the CRC recomputed unless the
-// rule is the CRC's); invalid.json gives each one's rule, expected result code and where the
+// rule is the CRC's); manifests/invalid.json gives each one's rule, expected result code and where the
 // decoding stops, and lists the rules no vector reaches, with the reason.
 //
 //   make_vectors OUT_DIR
@@ -463,6 +463,25 @@ std::vector<uint8_t> OneTokenTables(uint32_t contexts, uint32_t token) {
   b.Put(1u << token, 16);
   for (uint32_t c = 1; c < contexts; ++c) b.Put(0, 1);
   return b.bytes;
+}
+
+// The enumerator name of an mpk_result (morphpack.h, spec A.11).
+const char* ResultName(int r) {
+  switch (r) {
+    case MPK_OK: return "MPK_OK";
+    case MPK_ERROR_ARGUMENT: return "MPK_ERROR_ARGUMENT";
+    case MPK_ERROR_TRUNCATED: return "MPK_ERROR_TRUNCATED";
+    case MPK_ERROR_MAGIC: return "MPK_ERROR_MAGIC";
+    case MPK_ERROR_VERSION: return "MPK_ERROR_VERSION";
+    case MPK_ERROR_CHECKSUM: return "MPK_ERROR_CHECKSUM";
+    case MPK_ERROR_CORRUPT: return "MPK_ERROR_CORRUPT";
+    case MPK_ERROR_TOPOLOGY: return "MPK_ERROR_TOPOLOGY";
+    case MPK_ERROR_LIMIT: return "MPK_ERROR_LIMIT";
+    case MPK_ERROR_TRAILING: return "MPK_ERROR_TRAILING";
+    case MPK_ERROR_ORDER: return "MPK_ERROR_ORDER";
+    case MPK_ERROR_MEMORY: return "MPK_ERROR_MEMORY";
+  }
+  return "?";
 }
 
 struct Invalid {
@@ -1134,13 +1153,26 @@ int main(int argc, char** argv) {
     if (!WriteFile(out + "/invalid/" + v.name + ".mpk", v.bytes.data(), v.bytes.size())) Die("cannot write " + v.name);
     Json e;
     e["file"] = "invalid/" + v.name + ".mpk";
-    e["rule"] = v.rule;
+    // "A.15-1 (C-n)": the rule of this appendix and the one of spec/connectivity.md section 6.
+    const size_t cpos = v.rule.find(" (C-");
+    e["rule"] = v.rule.substr(0, cpos);
+    if (cpos != std::string::npos) e["connectivityRule"] = v.rule.substr(cpos + 2, v.rule.size() - cpos - 3);
+    // Rules whose text names the same rejection (a decoder may report either id).
+    static const std::pair<const char*, const char*> kSame[] = {
+        {"A.2-4", "A.10-9"}, {"A.10-9", "A.2-4"}, {"A.4-1", "A.4-4"}, {"A.4-2", "A.4-4"}, {"A.4-3", "A.4-4"}};
+    Json other = Json::array();
+    for (const auto& sr : kSame) {
+      if (v.rule == sr.first) other.push_back(sr.second);
+    }
+    if (!other.empty()) e["otherRules"] = other;
     e["base"] = v.base + ".mpk";
     e["change"] = v.what;
     e["result"] = o.result;
+    e["code"] = ResultName(o.result);
     e["resultName"] = mpk_result_string(mpk_result(o.result));
     if (o.result != v.spec_result) {
       e["specResult"] = v.spec_result;
+      e["specCode"] = ResultName(v.spec_result);
       mismatches++;
       std::printf("invalid/%s: result %d, the spec's code for %s is %d\n", v.name.c_str(), o.result, v.rule.c_str(),
                   v.spec_result);
@@ -1160,7 +1192,10 @@ int main(int argc, char** argv) {
                        {"why", "decode_bit and decode_direct keep code < range once it holds: the only reachable "
                                "case is code = 0xFFFFFFFF after initialisation (vector A.4-2-initial-code)"}});
   ij["unreachable"] = unreached;
-  if (!WriteText(out + "/invalid.json", ij.dump(2) + "\n")) Die("cannot write invalid.json");
+  // The manifests live in a subfolder: a reader of the flat NAME.json files of the valid
+  // vectors (conformance/vectors/*.json) meets no other JSON.
+  std::filesystem::create_directories(out + "/manifests");
+  if (!WriteText(out + "/manifests/invalid.json", ij.dump(2) + "\n")) Die("cannot write manifests/invalid.json");
 
   // The manifest of the valid vectors: coverage measured from the bytes, triangle hashes.
   Json manifest;
@@ -1189,7 +1224,7 @@ int main(int argc, char** argv) {
     e["basisHashFnv1a64"] = Hex64(x.basis_hash);
     manifest["vectors"].push_back(e);
   }
-  if (!WriteText(out + "/manifest.json", manifest.dump(2) + "\n")) Die("cannot write manifest.json");
+  if (!WriteText(out + "/manifests/valid.json", manifest.dump(2) + "\n")) Die("cannot write manifests/valid.json");
   std::printf("%zu valid vectors, %zu invalid (%d with a code other than the spec's)\n", valid.size(), inv.size(),
               mismatches);
   return 0;

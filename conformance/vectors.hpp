@@ -41,7 +41,7 @@ namespace morphpack {
 // What a container exercises in a decoder, measured from its bytes with the library's
 // shared code (the decimation replay of A.6 on the decoded GROUPING bits, the coarse
 // traversal of A.7.1, the BASIS decoder of A.5) and the C API (q after the full decode):
-// the "covers" object of conformance/vectors/manifest.json. Fails on an invalid container.
+// the "covers" object of conformance/vectors/manifests/valid.json. Fails on an invalid container.
 Status AnalyzeCoverage(const std::vector<uint8_t>& container, nlohmann::ordered_json* covers);
 
 // Per prefix (after COARSE, after each LEVEL): the FNV-1a 64 hash and count of the triangles

@@ -2,9 +2,9 @@
 // data-driven from the folder and its two manifests (formats: conformance/README.md):
 // - every valid vector: bit-exact quantized coefficients after every level prefix, the full
 //   q array, positions within tolerance, the triangles after every prefix, the full-resolution
-//   list and the dequantized basis (manifest.json), and the decoder paths its manifest entry
+//   list and the dequantized basis (manifests/valid.json), and the decoder paths its manifest entry
 //   claims, measured again from its bytes;
-// - every invalid vector: the result code of invalid.json from mpk_decode_container and from
+// - every invalid vector: the result code of manifests/invalid.json from mpk_decode_container and from
 //   a section-by-section replay, which must stop at the stage, section and message recorded;
 // - every numbered rule of spec/bitstream.md and spec/connectivity.md has an invalid vector
 //   or a reason why no stream reaches it.
@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -104,7 +105,7 @@ TEST(ConformanceVectors, EveryVectorDecodesBitExactAtEveryLevelPrefix) {
 }
 
 TEST(ConformanceVectors, TheManifestListsEveryVectorWithItsTrianglesAndMeasuredCoverage) {
-  const Json m = ReadJson(kDir + "manifest.json");
+  const Json m = ReadJson(kDir + "manifests/valid.json");
   std::set<std::string> listed;
   for (const auto& v : m["vectors"]) {
     const std::string name = v["name"];
@@ -131,14 +132,14 @@ TEST(ConformanceVectors, TheManifestListsEveryVectorWithItsTrianglesAndMeasuredC
     EXPECT_EQ(covers, v["covers"]) << covers.dump(1);
   }
   EXPECT_EQ(listed.size(), m["vectors"].size()) << "a vector is listed twice";
-  for (const std::string& name : VectorNames()) EXPECT_TRUE(listed.count(name)) << name << " is not in manifest.json";
+  for (const std::string& name : VectorNames()) EXPECT_TRUE(listed.count(name)) << name << " is not in manifests/valid.json";
 }
 
 // The paths of issue 14 (and of A.5 .. A.8, A.16) that the vector set must reach, checked on
-// the measured coverage of manifest.json (the test above ties it to the bytes), in each of
+// the measured coverage of manifests/valid.json (the test above ties it to the bytes), in each of
 // the bitstream versions 1.0, 1.1 and 1.2.
 TEST(ConformanceVectors, TheVectorsReachEveryDecoderPathInEveryVersion) {
-  const Json m = ReadJson(kDir + "manifest.json");
+  const Json m = ReadJson(kDir + "manifests/valid.json");
   for (const std::string version : {"1.0", "1.1", "1.2"}) {
     SCOPED_TRACE(version);
     std::set<std::string> reached;
@@ -189,7 +190,7 @@ TEST(ConformanceVectors, TheVectorsReachEveryDecoderPathInEveryVersion) {
 }
 
 TEST(ConformanceVectors, EveryInvalidVectorIsRejectedWhereAndHowTheManifestSays) {
-  const Json m = ReadJson(kDir + "invalid.json");
+  const Json m = ReadJson(kDir + "manifests/invalid.json");
   ASSERT_GE(m["vectors"].size(), 90u);
   std::set<std::string> listed;
   for (const auto& v : m["vectors"]) {
@@ -204,6 +205,14 @@ TEST(ConformanceVectors, EveryInvalidVectorIsRejectedWhereAndHowTheManifestSays)
     EXPECT_EQ(o.container_result, v["result"].get<int>()) << mpk_result_string(mpk_result(o.container_result));
     EXPECT_EQ(o.result, v["result"].get<int>());
     EXPECT_EQ(std::string(mpk_result_string(mpk_result(o.result))), v["resultName"].get<std::string>());
+    static const std::map<int, std::string> kNames = {
+        {MPK_ERROR_TRUNCATED, "MPK_ERROR_TRUNCATED"}, {MPK_ERROR_MAGIC, "MPK_ERROR_MAGIC"},
+        {MPK_ERROR_VERSION, "MPK_ERROR_VERSION"},     {MPK_ERROR_CHECKSUM, "MPK_ERROR_CHECKSUM"},
+        {MPK_ERROR_CORRUPT, "MPK_ERROR_CORRUPT"},     {MPK_ERROR_TOPOLOGY, "MPK_ERROR_TOPOLOGY"},
+        {MPK_ERROR_LIMIT, "MPK_ERROR_LIMIT"},         {MPK_ERROR_TRAILING, "MPK_ERROR_TRAILING"},
+        {MPK_ERROR_ORDER, "MPK_ERROR_ORDER"}};
+    ASSERT_TRUE(kNames.count(o.result)) << o.result;
+    EXPECT_EQ(v["code"].get<std::string>(), kNames.at(o.result));
     EXPECT_EQ(o.stage, v["stage"].get<std::string>());
     EXPECT_EQ(o.section, v.contains("section") ? v["section"].get<int>() : -1);
     // The decoder's messages do not name rule ids; the message recorded pins the check that
@@ -211,18 +220,16 @@ TEST(ConformanceVectors, EveryInvalidVectorIsRejectedWhereAndHowTheManifestSays)
     EXPECT_EQ(o.message, v.contains("message") ? v["message"].get<std::string>() : std::string());
   }
   for (const auto& e : std::filesystem::directory_iterator(kDir + "invalid")) {
-    EXPECT_TRUE(listed.count("invalid/" + e.path().filename().string())) << e.path() << " is not in invalid.json";
+    EXPECT_TRUE(listed.count("invalid/" + e.path().filename().string())) << e.path() << " is not in manifests/invalid.json";
   }
 }
 
 TEST(ConformanceVectors, EveryRuleOfTheSpecHasAnInvalidVectorOrAReason) {
-  const Json m = ReadJson(kDir + "invalid.json");
+  const Json m = ReadJson(kDir + "manifests/invalid.json");
   std::set<std::string> covered;
   for (const auto& v : m["vectors"]) {
-    const std::string rule = v["rule"];
-    covered.insert(rule.substr(0, rule.find(' ')));
-    const size_t c = rule.find("(C-");
-    if (c != std::string::npos) covered.insert(rule.substr(c + 1, rule.find(')', c) - c - 1));
+    covered.insert(v["rule"].get<std::string>());
+    if (v.contains("connectivityRule")) covered.insert(v["connectivityRule"].get<std::string>());
   }
   for (const auto& u : m["unreachable"]) {
     const std::string rule = u["rule"];
