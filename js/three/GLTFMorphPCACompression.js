@@ -260,16 +260,24 @@ export async function fetchGLBPrefix( url, { fetch: fetchImpl = globalThis.fetch
 
 function evaluateFrame0( mean, basis, q, V, K, F, s ) {
 
+	// Frame 0's basis values, per axis, contiguous.
+	const b0 = new Float64Array( 3 * K );
+	for ( let k = 0; k < K; k ++ ) for ( let a = 0; a < 3; a ++ ) b0[ a * K + k ] = basis[ k * 3 * F + a * F ];
 	const p = new Float32Array( 3 * V );
 	for ( let v = 0; v < V; v ++ ) {
 
-		for ( let a = 0; a < 3; a ++ ) {
+		const o = v * K;
+		let x = 0, y = 0, z = 0;
+		for ( let k = 0; k < K; k ++ ) {
 
-			let sum = 0;
-			for ( let k = 0; k < K; k ++ ) sum += q[ v * K + k ] * basis[ k * 3 * F + a * F ];
-			p[ 3 * v + a ] = mean[ a * F ] + s * sum;
+			const c = q[ o + k ];
+			x += c * b0[ k ]; y += c * b0[ K + k ]; z += c * b0[ 2 * K + k ];
 
 		}
+
+		p[ 3 * v ] = mean[ 0 ] + s * x;
+		p[ 3 * v + 1 ] = mean[ F ] + s * y;
+		p[ 3 * v + 2 ] = mean[ 2 * F ] + s * z;
 
 	}
 
@@ -277,53 +285,116 @@ function evaluateFrame0( mean, basis, q, V, K, F, s ) {
 
 }
 
-// Per codec vertex, the box of its positions over all F frames (the keyframes: between them the
-// LINEAR or STEP weights stay in their hull): Float32Array(6V), min xyz then max xyz, from the
-// decoder's per-frame positions (a wasm evaluation, about 6 times faster than the same in JS),
-// widened by section 10's tolerance.
-function vertexFrameBounds( stream, V, F ) {
+// The box of codec vertices `verts` over every frame 0 .. F - 1 of the decoded form (the keyframes:
+// between them LINEAR or STEP weights stay in their hull), exact (f64), without evaluating every
+// vertex at every frame: per vertex, frame and axis the first HEAD terms of the sum are computed
+// and the rest bounded by Cauchy-Schwarz (|q_tail| |B_tail|); only pairs whose bound reaches the
+// best value found so far get the next MID - HEAD terms (bounded again) and then the full sum.
+// The f64 sums differ from the decoder's f32 positions by rounding only, far inside the tolerance
+// the box is widened by.
+const BOUND_HEAD = 4;
+const BOUND_MID = 16;
 
-	const out = new Float32Array( 6 * V );
-	for ( let v = 0; v < V; v ++ ) {
+function boundsSetUp( mean, basis, q, K, F, s, verts ) {
 
-		out[ 6 * v ] = out[ 6 * v + 1 ] = out[ 6 * v + 2 ] = Infinity;
-		out[ 6 * v + 3 ] = out[ 6 * v + 4 ] = out[ 6 * v + 5 ] = - Infinity;
+	const H = Math.min( BOUND_HEAD, K ), MID = Math.min( BOUND_MID, K ), J = 3 * F, NM = MID - H, NT = K - MID;
+	const M = new Float64Array( J ), Bh = new Float64Array( J * BOUND_HEAD ), Bm = new Float64Array( J * Math.max( 1, NM ) ), Bt = new Float64Array( J * Math.max( 1, NT ) );
+	const TBh = new Float64Array( J ), TBm = new Float64Array( J );
+	let bmax = 0, mmax = 0;
+	for ( let g = 0; g < F; g ++ ) for ( let a = 0; a < 3; a ++ ) {
 
-	}
+		const j = 3 * g + a;
+		M[ j ] = mean[ a * F + g ];
+		let t = 0, tm = 0, th = 0;
+		for ( let k = K - 1; k >= 0; k -- ) {
 
-	let magnitude = 0;
-	for ( let g = 0; g < F; g ++ ) {
-
-		const p = stream.getPositions( g );
-		for ( let v = 0; v < V; v ++ ) {
-
-			const o = 6 * v;
-			for ( let a = 0; a < 3; a ++ ) {
-
-				const x = p[ 3 * v + a ];
-				if ( x < out[ o + a ] ) out[ o + a ] = x;
-				if ( x > out[ o + 3 + a ] ) out[ o + 3 + a ] = x;
-				if ( Math.abs( x ) > magnitude ) magnitude = Math.abs( x );
-
-			}
-
-		}
-
-	}
-
-	const e = R.tolerance( magnitude );
-	for ( let v = 0; v < V; v ++ ) {
-
-		for ( let a = 0; a < 3; a ++ ) {
-
-			out[ 6 * v + a ] -= e;
-			out[ 6 * v + 3 + a ] += e;
+			const b = s * basis[ k * J + a * F + g ];
+			t += b * b;
+			if ( k < H ) Bh[ BOUND_HEAD * j + k ] = b;
+			else if ( k < MID ) Bm[ NM * j + k - H ] = b;
+			else Bt[ NT * j + k - MID ] = b;
+			if ( k === MID ) tm = t;
+			if ( k === H ) th = t;
 
 		}
 
+		TBh[ j ] = Math.sqrt( th ); TBm[ j ] = Math.sqrt( tm );
+		bmax = Math.max( bmax, Math.sqrt( t ) ); mmax = Math.max( mmax, Math.abs( M[ j ] ) );
+
 	}
 
-	return out;
+	const n = verts.length;
+	const TQh = new Float64Array( n ), TQm = new Float64Array( n );
+	let qmax = 0;
+	for ( let i = 0; i < n; i ++ ) {
+
+		const o = verts[ i ] * K;
+		let t = 0;
+		for ( let k = K - 1; k >= 0; k -- ) {
+
+			t += q[ o + k ] * q[ o + k ];
+			if ( k === MID ) TQm[ i ] = Math.sqrt( t );
+			if ( k === H ) TQh[ i ] = Math.sqrt( t );
+
+		}
+
+		qmax = Math.max( qmax, Math.sqrt( t ) );
+
+	}
+
+	return { K, J, H, NM, NT, MID, M, Bh, Bm, Bt, TBh, TBm, TQh, TQm, q, verts,
+		// Rounding of the f64 sums: a pair is skipped only when its bound is below by more.
+		slack: 1e-9 * ( 1 + mmax + qmax * bmax ),
+		hi: new Float64Array( 3 ).fill( - Infinity ), lo: new Float64Array( 3 ).fill( Infinity ),
+		// Lower bounds of the maxima, upper bounds of the minima (for pruning).
+		pHi: new Float64Array( 3 ).fill( - Infinity ), pLo: new Float64Array( 3 ).fill( Infinity ) };
+
+}
+
+function boundsOfVertex( c, i ) {
+
+	const { K, J, H, MID, NM, NT, M, Bh, Bm, Bt, TBh, TBm, q, pHi, pLo, hi, lo, slack } = c;
+	const o = c.verts[ i ] * K;
+	const tq = c.TQh[ i ], tm = c.TQm[ i ];
+	const q0 = q[ o ], q1 = H > 1 ? q[ o + 1 ] : 0, q2 = H > 2 ? q[ o + 2 ] : 0, q3 = H > 3 ? q[ o + 3 ] : 0;
+	for ( let j = 0; j < J; j ++ ) {
+
+		const a = j % 3, e = BOUND_HEAD * j;
+		const h = M[ j ] + q0 * Bh[ e ] + q1 * Bh[ e + 1 ] + q2 * Bh[ e + 2 ] + q3 * Bh[ e + 3 ];
+		const r = tq * TBh[ j ];
+		let ph = pHi[ a ], pl = pLo[ a ];
+		if ( h - r > ph ) pHi[ a ] = ph = h - r;
+		if ( h + r < pl ) pLo[ a ] = pl = h + r;
+		let up = h + r + slack >= ph, dn = h - r - slack <= pl;
+		if ( ! up && ! dn ) continue;
+		let sum = h;
+		for ( let k = 0, m = NM * j, p = o + H; k < NM; k ++ ) sum += q[ p + k ] * Bm[ m + k ];
+		const rr = tm * TBm[ j ];
+		if ( sum - rr > ph ) pHi[ a ] = ph = sum - rr;
+		if ( sum + rr < pl ) pLo[ a ] = pl = sum + rr;
+		up = up && sum + rr + slack >= ph;
+		dn = dn && sum - rr - slack <= pl;
+		if ( ! up && ! dn ) continue;
+		for ( let k = 0, m = NT * j, p = o + MID; k < NT; k ++ ) sum += q[ p + k ] * Bt[ m + k ];
+		if ( sum > hi[ a ] ) hi[ a ] = sum;
+		if ( sum < lo[ a ] ) lo[ a ] = sum;
+		if ( sum > pHi[ a ] ) pHi[ a ] = sum;
+		if ( sum < pLo[ a ] ) pLo[ a ] = sum;
+
+	}
+
+}
+
+/**
+ * The box { min: [x, y, z], max: [x, y, z] } of codec vertices `verts` (indices) over every frame
+ * of the decoded form (mean, basis, coefficients q (V*K, vertex-major), step s), exact up to f64
+ * rounding.
+ */
+export function frameBox( mean, basis, q, K, F, s, verts ) {
+
+	const c = boundsSetUp( mean, basis, q, K, F, s, verts );
+	for ( let i = 0; i < verts.length; i ++ ) boundsOfVertex( c, i );
+	return { min: Array.from( c.lo ), max: Array.from( c.hi ) };
 
 }
 
@@ -969,7 +1040,6 @@ export class GLTFMorphPCACompression {
 		const q = stream.getQuantized();
 		st.q = new Float32Array( q ); // |q| < 2^24 (A.9): exact in f32
 		st.p0 = evaluateFrame0( mean, basis, q, x.V, x.K, x.F, step );
-		st.vertexBounds = vertexFrameBounds( stream, x.V, x.F );
 		st.codecPositions = null;
 		st.codecInfluences = null;
 		st.restSmooth = null;
@@ -1218,37 +1288,48 @@ vec3 mpOffset() {
 
 	}
 
+	// The geometry's box and sphere hold every decoded frame. They are computed when first read
+	// (three.js reads them for culling at the first render, Box3.setFromObject, raycasting), so
+	// that building the scene does not wait for them; the data of this snapshot are kept for it.
 	_bounds( ps ) {
 
 		const st = ps.mesh;
-		const vb = st.vertexBounds;
-		const box = new Box3();
-		for ( let i = 0; i < ps.map.length; i ++ ) {
+		const x = st.x;
+		const { mean, basis, step } = st.basis;
+		const q = st.q, map = ps.map;
+		let result = null;
+		ps.computeBounds = () => {
 
-			const c = 6 * ps.map[ i ];
-			box.expandByPoint( new Vector3( vb[ c ], vb[ c + 1 ], vb[ c + 2 ] ) );
-			box.expandByPoint( new Vector3( vb[ c + 3 ], vb[ c + 4 ], vb[ c + 5 ] ) );
+			if ( result ) return result;
+			const box = new Box3();
+			const sphere = new Sphere();
+			if ( map.length ) {
 
-		}
+				const seen = new Uint8Array( x.V );
+				const verts = [];
+				for ( let i = 0; i < map.length; i ++ ) if ( ! seen[ map[ i ] ] ) {
 
-		const sphere = new Sphere();
-		box.getCenter( sphere.center );
-		let r2 = 0;
-		const ctr = sphere.center;
-		for ( let i = 0; i < ps.map.length; i ++ ) {
+					seen[ map[ i ] ] = 1;
+					verts.push( map[ i ] );
 
-			const c = 6 * ps.map[ i ];
-			// The farthest corner of the vertex's box from the centre.
-			const dx = Math.max( Math.abs( vb[ c ] - ctr.x ), Math.abs( vb[ c + 3 ] - ctr.x ) );
-			const dy = Math.max( Math.abs( vb[ c + 1 ] - ctr.y ), Math.abs( vb[ c + 4 ] - ctr.y ) );
-			const dz = Math.max( Math.abs( vb[ c + 2 ] - ctr.z ), Math.abs( vb[ c + 5 ] - ctr.z ) );
-			r2 = Math.max( r2, dx * dx + dy * dy + dz * dz );
+				}
 
-		}
+				const b = frameBox( mean, basis, q, x.K, x.F, step, Uint32Array.from( verts ) );
+				const e = R.tolerance( Math.max( ...b.min.map( Math.abs ), ...b.max.map( Math.abs ) ) );
+				box.min.set( b.min[ 0 ] - e, b.min[ 1 ] - e, b.min[ 2 ] - e );
+				box.max.set( b.max[ 0 ] + e, b.max[ 1 ] + e, b.max[ 2 ] + e );
+				// Centred on the box, the radius its half-diagonal: holds the box, so every frame.
+				box.getCenter( sphere.center );
+				sphere.radius = 0.5 * box.getSize( new Vector3() ).length() * ( 1 + 1e-7 );
 
-		sphere.radius = Math.sqrt( r2 ) * ( 1 + 1e-6 );
-		ps.geometry.boundingBox = box;
-		ps.geometry.boundingSphere = sphere;
+			}
+
+			result = { box, sphere };
+			return result;
+
+		};
+
+		lazyBounds( ps.geometry, ps.computeBounds );
 
 	}
 
@@ -1265,8 +1346,7 @@ vec3 mpOffset() {
 		for ( const group of old.groups ) g.addGroup( group.start, group.count, group.materialIndex );
 		g.drawRange = { ...old.drawRange };
 		g.userData = old.userData;
-		g.boundingBox = old.boundingBox;
-		g.boundingSphere = old.boundingSphere;
+		lazyBounds( g, ps.computeBounds );
 		ps.geometry = g;
 		geometryStates.set( g, ps );
 		g.addEventListener( 'dispose', ps.onDispose );
@@ -1446,6 +1526,28 @@ function turnsOver( st, ps, geometry ) {
 	}
 
 	return total > 0 && flipped > 0.01 * total;
+
+}
+
+// boundingBox and boundingSphere of a geometry, from compute() when first read; an assignment
+// (e.g. by computeBoundingBox) replaces them.
+function lazyBounds( geometry, compute ) {
+
+	for ( const [ name, key ] of [ [ 'boundingBox', 'box' ], [ 'boundingSphere', 'sphere' ] ] ) {
+
+		let own;
+		Object.defineProperty( geometry, name, {
+			configurable: true,
+			enumerable: true,
+			get: () => own !== undefined ? own : compute()[ key ],
+			set: ( v ) => {
+
+				own = v;
+
+			},
+		} );
+
+	}
 
 }
 
