@@ -40,6 +40,8 @@ RULE_CODES = {
     "R17": "CLIP_RANGE_INVALID", "R18": "CLIP_DUPLICATE", "R19": "WEIGHTS_CHANNEL_UNLISTED",
     "R20": "DEFAULT_WEIGHTS_INVALID", "R21": "STREAM_INVALID", "R22": "MIN_MAX_MISMATCH",
     "R23": "FALLBACK_MISMATCH", "R24": "CONNECTIVITY_LAYOUT_INVALID", "R25": "CONNECTIVITY_MISMATCH",
+    "R26": "DECODED_ACCESSOR_SPARSE", "R27": "STREAM_FEATURES_MISMATCH", "R28": "FALLBACK_BUFFER_INVALID",
+    "R29": "DERIVED_BOUNDS_INVALID",
 }
 OWN_CODES = set(RULE_CODES.values()) | {"FILE_INVALID", "GLTF_DATA_INVALID"}
 
@@ -373,8 +375,8 @@ def build(c):
     j, b = c.base("blob-L2", None)
     for n in j["nodes"]:
         if "mesh" in n:
-            n["weights"] = [0] * len(j["meshes"][n["mesh"]]["weights"])
-    c.add("valid", "blob-node-weights", glb_bytes(j, b), "all", note="node.weights present, all 0 (R20)")
+            n["weights"] = list(j["meshes"][n["mesh"]]["weights"])
+    c.add("valid", "blob-node-weights", glb_bytes(j, b), "all", note="node.weights present, the rest weights (R20)")
     j, b = c.base("blob-L2", None)
     j["animations"][0]["samplers"][0]["interpolation"] = "STEP"
     c.add("valid", "blob-step-sampler", glb_bytes(j, b), "all", note="a STEP clip sampler (R15)")
@@ -394,6 +396,14 @@ def build(c):
         j, b = c.base("%s-S%d" % (name, levels), c.pack(src, "--required", "--fast-decode", "--levels", str(levels)))
         c.add("valid", "%s-required-fast-decode-levels-%d" % (name, levels), glb_bytes(j, b), "all",
               note="pack --required --fast-decode --levels %d: bitstream 1.2, static-table coding (A.16)" % levels)
+
+    # Files of the earlier form (extension version 1, spec section 14): still valid, with a warning.
+    j, b = c.base("blob-legacy", c.pack(blob, "--required", "--keep-vertex-order", "--levels", "2", "--legacy-form"))
+    c.add("valid", "blob-earlier-form-required", glb_bytes(j, b), "all",
+          note="pack --legacy-form: no decodedForm or streamFeatures, integer targets (warning DECODED_FORM_LEGACY)")
+    j, b = c.base("blob-legacy-fb", c.pack(blob3, "--levels", "1", "--basis", "2", "--step", "0", "--legacy-form"))
+    c.add("valid", "blob-earlier-form-fallback", glb_bytes(j, b), "all",
+          note="the earlier form with fallback data (integer targets, zero rest weights)")
 
     R = lambda: c.base("blob-L2", None)       # required, 2 levels
     F = lambda: c.base("fallback", None)      # fallback, 1 level
@@ -416,6 +426,20 @@ def build(c):
     c.add("extension", "clips-empty", glb_bytes(j, b), "R3", "EXT_PROPERTY_INVALID")
     j, b = R(); ext(j)["kgError"] = -1
     c.add("extension", "kg-error-negative", glb_bytes(j, b), "R3", "EXT_PROPERTY_INVALID")
+    j, b = R(); del ext(j)["decodedForm"]
+    c.add("extension", "stream-features-without-decoded-form", glb_bytes(j, b), "R3", "EXT_PROPERTY_INVALID",
+          note="decodedForm and streamFeatures go together")
+    j, b = R(); ext(j)["decodedForm"]["basisExponent"][1] = -127
+    c.add("extension", "basis-exponent-out-of-range", glb_bytes(j, b), "R3", "EXT_PROPERTY_INVALID")
+    j, b = R(); ext(j)["streamFeatures"] = ["staticTables"]
+    c.add("extension", "stream-features-claims-static-tables", glb_bytes(j, b), "R27", "STREAM_FEATURES_MISMATCH",
+          note="a bitstream 1.0 stream listed as needing static tables")
+    j, b = c.base("blob-C2", None); ext(j)["streamFeatures"] = []
+    c.add("extension", "stream-features-lacks-connectivity", glb_bytes(j, b), "R27", "STREAM_FEATURES_MISMATCH",
+          note="a stream with a CONNECTIVITY section whose streamFeatures is empty")
+    j, b = c.base("blob-S2", None); ext(j)["streamFeatures"] = ["staticTables", "levelsOfDetail"]
+    c.add("extension", "stream-features-unknown", glb_bytes(j, b), "R27", "STREAM_FEATURES_MISMATCH",
+          note="a feature name this version does not define (a later version's)")
 
     # --- sections (R4 .. R6) -----------------------------------------------------------------
     j, b = R(); ext(j)["sections"]["basis"] = len(j["bufferViews"]) + 3
@@ -541,6 +565,44 @@ def build(c):
     o, vals = accessor_floats(j, b, out)
     struct.pack_into("<f", b, o + 4 * (len(vals) - 2), vals[-2] + 0.01)
     c.add("data", "fallback-weight", glb_bytes(j, b), "R23", "FALLBACK_MISMATCH")
+
+    # R26: the decoded form is never sparse (a one-element substitution of the same value).
+    j, b = F(); ta = j["meshes"][0]["primitives"][0]["targets"][0]["POSITION"]
+    o, vals = accessor_floats(j, b, ta)
+    while len(b) % 4:
+        b.append(0)
+    j["bufferViews"].append({"buffer": 0, "byteOffset": len(b), "byteLength": 2}); b += struct.pack("<H", 0) + b"\0\0"
+    j["bufferViews"].append({"buffer": 0, "byteOffset": len(b), "byteLength": 12}); b += struct.pack("<3f", *vals[:3])
+    j["buffers"][0]["byteLength"] = len(b)
+    del j["buffers"][0]["extensions"]  # the sparse views sit after the fallback marker's offset (R28)
+    n = len(j["bufferViews"])
+    j["accessors"][ta]["sparse"] = {"count": 1, "indices": {"bufferView": n - 2, "componentType": 5123},
+                                    "values": {"bufferView": n - 1}}
+    c.add("data", "target-sparse", glb_bytes(j, b), "R26", "DECODED_ACCESSOR_SPARSE",
+          note="target 0 of the fallback form with a sparse substitution of its own element 0 (marker removed)")
+    # R28: the fallback marker.
+    j, b = F(); j["buffers"][0]["extensions"][EXT]["fallbackByteOffset"] = 0
+    c.add("data", "fallback-marker-before-sections", glb_bytes(j, b), "R28", "FALLBACK_BUFFER_INVALID",
+          note="fallbackByteOffset 0: the sections would be skipped")
+    j, b = F(); j["buffers"][0]["extensions"][EXT]["fallbackByteOffset"] = j["buffers"][0]["byteLength"] + 4
+    c.add("data", "fallback-marker-past-buffer", glb_bytes(j, b), "R28", "FALLBACK_BUFFER_INVALID")
+    # R29: mean and basis targets 1024 times smaller (min/max, weights and rest weights made
+    # consistent), so that the derived box no longer contains the animation.
+    j, b = R(); e = ext(j); K = e["basisCount"]; f32 = lambda x: struct.unpack("<f", struct.pack("<f", x))[0]
+    prim = j["meshes"][0]["primitives"][0]
+    for a in range(3):
+        d = f32(e["decodedForm"]["meanScale"][a]) / 1024
+        e["decodedForm"]["meanScale"][a] = d
+        e["decodedForm"]["basisExponent"][a] -= 10
+        j["meshes"][0]["weights"][3 * K + a] = f32(-f32(e["decodedForm"]["baseOffset"][a]) / d)
+        acc = j["accessors"][prim["targets"][3 * K + a]["POSITION"]]
+        acc["min"][a] = acc["max"][a] = d
+        for k in range(K):
+            acc = j["accessors"][prim["targets"][3 * k + a]["POSITION"]]
+            acc["min"][a] /= 1024
+            acc["max"][a] /= 1024
+    c.add("data", "derived-bounds-too-small", glb_bytes(j, b), "R29", "DERIVED_BOUNDS_INVALID",
+          note="meanScale / 1024 and basisExponent - 10, the accessors' min/max and mesh.weights to match")
 
     # --- stream (R21: Appendix A) ------------------------------------------------------------
     j, b = R(); edit_section(j, b, "coarse", lambda d: d[:-14] + d[-4:], fix_crc=False)

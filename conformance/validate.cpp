@@ -192,6 +192,20 @@ struct Ext {
   std::vector<std::vector<uint32_t>> maps;  // per primitive, glTF vertex -> codec vertex
   std::vector<uint32_t> triangles;  // section 4's list, or the CONNECTIVITY section's once decoded
   int64_t connectivity_indices = -1;  // with sections.connectivity: the indices accessor
+  // Version 2 (spec 3.1): decodedForm (c, D, e of section 2) and streamFeatures. Without
+  // them the file is of the earlier form: c = 0, D = 1, e = 0, zero rest weights.
+  bool form = false;
+  double offset[3] = {0, 0, 0}, scale[3] = {1, 1, 1};
+  int exponent[3] = {0, 0, 0};
+  bool has_features = false;
+  std::vector<std::string> features;
+  // The rest weights of section 2 (mesh.weights): 3K zeros, then -c_a / D_a in f32.
+  double RestWeight(int64_t t) const {
+    if (t < 3 * K) return 0.0;
+    const int a = int(t - 3 * K);
+    const float w = float(-offset[a] / scale[a]);
+    return w == 0.0f ? 0.0 : double(w);
+  }
 
   // The section views in stream order: HEADER, [CONNECTIVITY,] BASIS, GROUPING, COARSE,
   // levels[0], ...
@@ -325,6 +339,7 @@ class Validator {
   void CheckChannelsAndWeights(const Ext& ext);
   void CheckFallbackDeclared(const Ext& ext);
   void CheckStream(Ext* ext);
+  void CheckFallbackBuffers();
 };
 
 const Buffer* Validator::LoadBuffer(int64_t index) {
@@ -583,6 +598,46 @@ void Validator::ParseExtension(int mesh, const J& e, Ext* x) {
     if (v && (!v->is_number() || !(v->get<double>() >= 0)))
       fail(x->ptr + "/" + key, std::string("'") + key + "' is not a number >= 0");
   }
+  // Version 2: decodedForm and streamFeatures, both or neither.
+  const J* df = Get(&e, "decodedForm");
+  const J* sf = Get(&e, "streamFeatures");
+  if (bool(df) != bool(sf))
+    fail(x->ptr, std::string("'") + (df ? "streamFeatures" : "decodedForm") +
+                     "' is missing: decodedForm and streamFeatures are both present (version 2) or both absent");
+  if (sf) {
+    x->has_features = true;
+    std::set<std::string> seen;
+    if (!sf->is_array()) fail(x->ptr + "/streamFeatures", "'streamFeatures' is not an array");
+    for (size_t i = 0; sf->is_array() && i < sf->size(); ++i) {
+      const J& f = (*sf)[i];
+      if (!f.is_string() || !seen.insert(f.get<std::string>()).second) {
+        fail(x->ptr + "/streamFeatures/" + Str(int64_t(i)), "a feature is not a string, or is listed twice");
+        break;
+      }
+      x->features.push_back(f.get<std::string>());
+    }
+  }
+  if (df) {
+    x->form = true;
+    const std::string dp = x->ptr + "/decodedForm";
+    auto triple = [&](const char* key, auto check, auto store) {
+      const J* v = Get(df, key);
+      if (!df->is_object() || !v) return fail(df->is_object() ? dp : x->ptr, std::string("'decodedForm.") + key + "' is missing");
+      if (!v->is_array() || v->size() != 3) return fail(dp + "/" + key, std::string("'") + key + "' is not an array of 3 numbers");
+      for (size_t a = 0; a < 3; ++a) {
+        const J& n = (*v)[a];
+        if (!n.is_number() || !check(n.get<double>()))
+          return fail(dp + "/" + key + "/" + Str(int64_t(a)), std::string("'") + key + "' element is out of range");
+        store(a, n.get<double>());
+      }
+    };
+    triple("baseOffset", [](double v) { return std::isfinite(v) && std::fabs(v) < 3.4e38; },
+           [&](size_t a, double v) { x->offset[a] = double(float(v)); });
+    triple("meanScale", [](double v) { return std::isfinite(v) && v > 0 && v < 3.4e38 && float(v) > 0; },
+           [&](size_t a, double v) { x->scale[a] = double(float(v)); });
+    triple("basisExponent", [](double v) { return v == std::floor(v) && v >= -126 && v <= 103; },
+           [&](size_t a, double v) { x->exponent[a] = int(v); });
+  }
   x->json_ok = ok;
 }
 
@@ -776,11 +831,11 @@ void Validator::CheckPrimitives(Ext* x) {
       const J* type = Get(acc, "type");
       const bool type_ok = type && type->is_string() && type->get<std::string>() == "SCALAR" &&
                            IsInt(Get(acc, "componentType"), &ct) &&
-                           (ct == 5125 || (ct == 5123 && x->V <= 65536));
+                           (ct == 5125 || (ct == 5123 && x->V <= 65535));
       if (!type_ok || Get(acc, "bufferView") || Get(acc, "sparse") || AccessorCount(acc) < 0) {
         Add("CONNECTIVITY_LAYOUT_INVALID", pp + "/indices",
             "with sections.connectivity indices accessors[" + Str(ia) + "] must be SCALAR UNSIGNED_INT (or "
-            "UNSIGNED_SHORT when vertexCount <= 65536) with neither bufferView nor sparse");
+            "UNSIGNED_SHORT when vertexCount <= 65535) with neither bufferView nor sparse");
         ok = false;
         continue;
       }
@@ -996,6 +1051,9 @@ void Validator::CheckDuplicateClips() {
   }
 }
 
+// Spec section 10: 2^-16 (1 + M), M the largest magnitude of the attribute's values.
+double Tolerance(double magnitude) { return std::ldexp(1.0, -16) * (1.0 + std::fabs(magnitude)); }
+
 // R19, R20.
 void Validator::CheckChannelsAndWeights(const Ext& x) {
   std::set<std::pair<int64_t, int64_t>> listed;
@@ -1020,15 +1078,25 @@ void Validator::CheckChannelsAndWeights(const Ext& x) {
     }
   }
   const int64_t targets = 3 * x.K + 3;
+  double magnitude = 0;
+  for (int64_t t = 0; t < targets; ++t) magnitude = std::max(magnitude, std::fabs(x.RestWeight(t)));
   auto check_weights = [&](const J* w, const std::string& ptr) {
     if (!w) return;
     Checked("R20");
     bool ok = w->is_array() && int64_t(w->size()) == targets;
-    for (size_t i = 0; ok && i < w->size(); ++i) ok = (*w)[i].is_number() && (*w)[i].get<double>() == 0.0;
+    for (size_t i = 0; ok && i < w->size(); ++i)
+      ok = (*w)[i].is_number() && std::fabs((*w)[i].get<double>() - x.RestWeight(int64_t(i))) <= Tolerance(magnitude);
     if (!ok)
-      Add("DEFAULT_WEIGHTS_INVALID", ptr, "the weights are not " + Str(targets) + " zeros (3K + 3)");
+      Add("DEFAULT_WEIGHTS_INVALID", ptr,
+          x.form ? "the weights are not the " + Str(targets) + " weights of codec frame 0 (3K zeros, then -c/D)"
+                 : "the weights are not " + Str(targets) + " zeros (3K + 3)");
   };
-  check_weights(Get(Elem(root_, "meshes", x.mesh), "weights"), "/meshes/" + Str(x.mesh) + "/weights");
+  const std::string mwp = "/meshes/" + Str(x.mesh);
+  if (x.form && !Get(Elem(root_, "meshes", x.mesh), "weights")) {
+    Checked("R20");
+    Add("DEFAULT_WEIGHTS_INVALID", mwp, "mesh.weights is missing: with decodedForm it holds the weights of codec frame 0");
+  }
+  check_weights(Get(Elem(root_, "meshes", x.mesh), "weights"), mwp + "/weights");
   for (size_t n = 0; n < ArraySize(root_, "nodes"); ++n) {
     const J* node = Elem(root_, "nodes", int64_t(n));
     int64_t m = -1;
@@ -1037,47 +1105,61 @@ void Validator::CheckChannelsAndWeights(const Ext& x) {
   }
 }
 
-// R2: the required form may leave the decoded accessors without bufferView; the fallback
-// form may not.
-void Validator::CheckFallbackDeclared(const Ext& x) {
-  if (Contains(Get(&root_, "extensionsRequired"), kExt)) {
-    Checked("R2");
-    return;
-  }
-  std::vector<int64_t> decoded;
-  const J* prims = Get(Elem(root_, "meshes", x.mesh), "primitives");
+// The accessors of the decoded form of a mesh: base POSITION, target POSITION, clip outputs,
+// and with sections.connectivity the indices (spec sections 2 and 4).
+std::vector<std::pair<int64_t, std::string>> DecodedAccessors(const J& root, const Ext& x) {
+  std::vector<std::pair<int64_t, std::string>> decoded;
+  const J* prims = Get(Elem(root, "meshes", x.mesh), "primitives");
+  const std::string mp = "/meshes/" + Str(x.mesh) + "/primitives/";
   for (size_t p = 0; prims && prims->is_array() && p < prims->size(); ++p) {
     const J* prim = &(*prims)[p];
+    const std::string pp = mp + Str(int64_t(p));
     int64_t a;
-    if (IsInt(Get(Get(prim, "attributes"), "POSITION"), &a)) decoded.push_back(a);
-    // With sections.connectivity the indices are decoded too (spec section 4).
-    if (x.connectivity >= 0 && IsInt(Get(prim, "indices"), &a)) decoded.push_back(a);
+    if (IsInt(Get(Get(prim, "attributes"), "POSITION"), &a)) decoded.push_back({a, pp + "/attributes/POSITION"});
+    if (x.connectivity >= 0 && IsInt(Get(prim, "indices"), &a)) decoded.push_back({a, pp + "/indices"});
     const J* tg = Get(prim, "targets");
     for (size_t t = 0; tg && tg->is_array() && t < tg->size(); ++t)
-      if (IsInt(Get(&(*tg)[t], "POSITION"), &a)) decoded.push_back(a);
+      if (IsInt(Get(&(*tg)[t], "POSITION"), &a)) decoded.push_back({a, pp + "/targets/" + Str(int64_t(t)) + "/POSITION"});
   }
   for (const Clip& c : x.clips) {
     int64_t out;
     const J* sampler = nullptr;
-    const J* samplers = Get(Elem(root_, "animations", c.animation), "samplers");
+    const J* samplers = Get(Elem(root, "animations", c.animation), "samplers");
     if (samplers && samplers->is_array() && c.sampler >= 0 && uint64_t(c.sampler) < samplers->size())
       sampler = &(*samplers)[size_t(c.sampler)];
-    if (IsInt(Get(sampler, "output"), &out)) decoded.push_back(out);
+    if (IsInt(Get(sampler, "output"), &out))
+      decoded.push_back({out, "/animations/" + Str(c.animation) + "/samplers/" + Str(c.sampler) + "/output"});
+  }
+  return decoded;
+}
+
+// R2: the required form may leave the decoded accessors without bufferView; the fallback
+// form may not. R26: none of them is sparse.
+void Validator::CheckFallbackDeclared(const Ext& x) {
+  const std::vector<std::pair<int64_t, std::string>> decoded = DecodedAccessors(root_, x);
+  for (const auto& d : decoded) {
+    const J* acc = Accessor(d.first);
+    Checked("R26");
+    if (acc && Get(acc, "sparse")) {
+      Add("DECODED_ACCESSOR_SPARSE", "/accessors/" + Str(d.first) + "/sparse",
+          "accessors[" + Str(d.first) + "] (" + d.second + ") belongs to the decoded form of mesh " + Str(x.mesh) +
+              " and must not be sparse");
+      return;
+    }
   }
   Checked("R2");
-  for (int64_t a : decoded) {
-    const J* acc = Accessor(a);
+  if (Contains(Get(&root_, "extensionsRequired"), kExt)) return;
+  for (const auto& d : decoded) {
+    const J* acc = Accessor(d.first);
     if (acc && !Get(acc, "bufferView")) {
-      Add("EXT_REQUIRED_WITHOUT_FALLBACK", "/accessors/" + Str(a),
-          "accessors[" + Str(a) + "] of the decoded form of mesh " + Str(x.mesh) +
+      Add("EXT_REQUIRED_WITHOUT_FALLBACK", "/accessors/" + Str(d.first),
+          "accessors[" + Str(d.first) + "] of the decoded form of mesh " + Str(x.mesh) +
               " has no bufferView, and " + kExt + " is not in extensionsRequired");
       return;
     }
   }
 }
 
-// Spec section 10: 2^-16 (1 + M), M the largest magnitude of the attribute's values.
-double Tolerance(double magnitude) { return std::ldexp(1.0, -16) * (1.0 + std::fabs(magnitude)); }
 
 struct DecoderDeleter {
   void operator()(mpk_decoder* d) const { mpk_decoder_destroy(d); }
@@ -1131,6 +1213,21 @@ void Validator::CheckStream(Ext* x) {
                      ") has no connectivity flag (flags bit 0)"
                : "the HEADER (" + section_name(0) +
                      ") flags a CONNECTIVITY section (flags bit 0), but sections.connectivity is absent");
+      return;
+    }
+  }
+  // R27 (after R25, which a cleared connectivity flag breaks first): streamFeatures names exactly the HEADER's feature flags (version 2).
+  if (x->has_features) {
+    Checked("R27");
+    std::set<std::string> want, got(x->features.begin(), x->features.end());
+    if (info.has_connectivity) want.insert("connectivity");
+    if (info.has_static_tables) want.insert("staticTables");
+    if (got != want) {
+      std::string w, g;
+      for (const std::string& f : want) w += (w.empty() ? "" : ", ") + f;
+      for (const std::string& f : got) g += (g.empty() ? "" : ", ") + f;
+      Add("STREAM_FEATURES_MISMATCH", x->ptr + "/streamFeatures",
+          "streamFeatures names [" + g + "], the HEADER (" + section_name(0) + ") has the features [" + w + "]");
       return;
     }
   }
@@ -1200,11 +1297,13 @@ void Validator::CheckStream(Ext* x) {
     return;
   }
   const double s = info.coefficient_step;
-  auto base = [&](size_t v, size_t a) {
+  // Frame 0 of codec vertex v, and the base position (frame 0 moved by c, section 2).
+  auto frame0 = [&](size_t v, size_t a) {
     double p = mean[a * F];
     for (size_t k = 0; k < K; ++k) p += double(q[v * K + k]) * s * double(basis[k * 3 * F + a * F]);
     return p;
   };
+  auto base = [&](size_t v, size_t a) { return frame0(v, a) + x->offset[a]; };
   if (!x->layout_ok) return;
   const J* prims = Get(Elem(root_, "meshes", x->mesh), "primitives");
   const size_t T = 3 * K + 3;
@@ -1225,8 +1324,8 @@ void Validator::CheckStream(Ext* x) {
         if (t < 0) return base(map[i], a);
         size_t k = size_t(t) / 3, axis = size_t(t) % 3;
         if (a != axis) return 0.0;
-        if (k < K) return double(q[map[i] * K + k]);
-        return 1.0;
+        if (k < K) return std::ldexp(double(q[map[i] * K + k]), x->exponent[axis]);
+        return x->scale[axis];
       };
       // R22: min / max.
       Checked("R22");
@@ -1303,8 +1402,9 @@ void Validator::CheckStream(Ext* x) {
     }
     auto expected = [&](size_t g, size_t t) {
       size_t k = t / 3, a = t % 3;
-      return k < K ? s * (double(basis[k * 3 * F + a * F + g]) - double(basis[k * 3 * F + a * F]))
-                   : double(mean[a * F + g]) - double(mean[a * F]);
+      return k < K ? std::ldexp(s * (double(basis[k * 3 * F + a * F + g]) - double(basis[k * 3 * F + a * F])),
+                                -x->exponent[a])
+                   : (double(mean[a * F + g]) - double(mean[a * F]) - x->offset[a]) / x->scale[a];
     };
     double magnitude = 0;
     for (int64_t j = 0; j < clip.frame_count; ++j)
@@ -1321,6 +1421,114 @@ void Validator::CheckStream(Ext* x) {
                   " weight " + Str(int64_t(t)) + " is " + Num(got) + ", the decoded form is " + Num(want));
           done = true;
         }
+      }
+    }
+  }
+  // R29 (version 2): the box an engine derives from the accessors' min/max (three.js
+  // computeBounds: the base box grown per axis by the largest |min|, |max| over the targets)
+  // contains every decoded frame of the primitive.
+  if (!x->form) return;
+  std::vector<double> vlo(V * 3, INFINITY), vhi(V * 3, -INFINITY);
+  for (size_t v = 0; v < V; ++v)
+    for (size_t a = 0; a < 3; ++a)
+      for (size_t g = 0; g < F; ++g) {
+        double p = mean[a * F + g];
+        for (size_t k = 0; k < K; ++k) p += double(q[v * K + k]) * s * double(basis[k * 3 * F + a * F + g]);
+        vlo[v * 3 + a] = std::min(vlo[v * 3 + a], p);
+        vhi[v * 3 + a] = std::max(vhi[v * 3 + a], p);
+      }
+  auto bounds = [&](int64_t acc_index, double* mn, double* mx) {
+    const J* acc = Accessor(acc_index);
+    const J* jmin = Get(acc, "min");
+    const J* jmax = Get(acc, "max");
+    if (!jmin || !jmax || !jmin->is_array() || !jmax->is_array() || jmin->size() != 3 || jmax->size() != 3) return false;
+    for (size_t a = 0; a < 3; ++a) {
+      if (!(*jmin)[a].is_number() || !(*jmax)[a].is_number()) return false;
+      mn[a] = (*jmin)[a].get<double>();
+      mx[a] = (*jmax)[a].get<double>();
+    }
+    return true;
+  };
+  for (size_t p = 0; p < x->maps.size(); ++p) {
+    const J* prim = &(*prims)[p];
+    const std::string pp = "/meshes/" + Str(x->mesh) + "/primitives/" + Str(int64_t(p));
+    double lo[3], hi[3], grow[3] = {0, 0, 0};
+    int64_t acc_index = -1;
+    IsInt(Get(Get(prim, "attributes"), "POSITION"), &acc_index);
+    if (!bounds(acc_index, lo, hi)) continue;  // R22 reported it
+    bool ok = true;
+    for (size_t t = 0; t < T && ok; ++t) {
+      double mn[3], mx[3];
+      IsInt(Get(&(*Get(prim, "targets"))[t], "POSITION"), &acc_index);
+      ok = bounds(acc_index, mn, mx);
+      for (size_t a = 0; a < 3 && ok; ++a) grow[a] = std::max({grow[a], std::fabs(mn[a]), std::fabs(mx[a])});
+    }
+    if (!ok) continue;
+    Checked("R29");
+    for (uint32_t v : x->maps[p]) {
+      size_t a = 0;
+      while (a < 3 && vlo[v * 3 + a] >= lo[a] - grow[a] && vhi[v * 3 + a] <= hi[a] + grow[a]) ++a;
+      if (a < 3) {
+        Add("DERIVED_BOUNDS_INVALID", pp,
+            "the box derived from the POSITION and target min/max spans " + Num(lo[a] - grow[a]) + " .. " +
+                Num(hi[a] + grow[a]) + " on axis " + Str(int64_t(a)) + ", codec vertex " + Str(int64_t(v)) +
+                " reaches " + Num(vlo[v * 3 + a]) + " .. " + Num(vhi[v * 3 + a]));
+        break;
+      }
+    }
+  }
+}
+
+void Validator::CheckFallbackBuffers() {
+  // R28: a buffer's fallbackByteOffset N: bytes N .. byteLength - 1 belong only to buffer
+  // views that only accessors of the decoded form use (spec 8.3).
+  std::set<int64_t> decoded;
+  for (const Ext& x : exts_)
+    if (x.json_ok)
+      for (const auto& d : DecodedAccessors(root_, x)) decoded.insert(d.first);
+  std::map<int64_t, std::string> other;  // view -> a user that is not a decoded-form accessor
+  for (size_t i = 0; i < ArraySize(root_, "accessors"); ++i) {
+    const J* a = Elem(root_, "accessors", int64_t(i));
+    int64_t v;
+    if (IsInt(Get(a, "bufferView"), &v) && !decoded.count(int64_t(i))) other.emplace(v, "accessors[" + Str(int64_t(i)) + "]");
+    const J* sp = Get(a, "sparse");
+    if (IsInt(Get(Get(sp, "indices"), "bufferView"), &v)) other.emplace(v, "accessors[" + Str(int64_t(i)) + "].sparse");
+    if (IsInt(Get(Get(sp, "values"), "bufferView"), &v)) other.emplace(v, "accessors[" + Str(int64_t(i)) + "].sparse");
+  }
+  for (size_t i = 0; i < ArraySize(root_, "images"); ++i) {
+    int64_t v;
+    if (IsInt(Get(Elem(root_, "images", int64_t(i)), "bufferView"), &v)) other.emplace(v, "images[" + Str(int64_t(i)) + "]");
+  }
+  for (const Ext& x : exts_)
+    if (x.json_ok)
+      for (int64_t v : x.AllViews()) other.emplace(v, "meshes[" + Str(x.mesh) + "] sections");
+  for (size_t b = 0; b < ArraySize(root_, "buffers"); ++b) {
+    const J* buf = Elem(root_, "buffers", int64_t(b));
+    const J* marker = Get(Get(buf, "extensions"), kExt);
+    if (!marker) continue;
+    Checked("R28");
+    const std::string bp = "/buffers/" + Str(int64_t(b)) + "/extensions/" + kExt;
+    int64_t n = -1, length = -1;
+    IsInt(Get(buf, "byteLength"), &length);
+    if (!marker->is_object() || !IsInt(Get(marker, "fallbackByteOffset"), &n) || n < 0 || length < 0 || n > length) {
+      Add("FALLBACK_BUFFER_INVALID", bp,
+          "the marker needs fallbackByteOffset, an integer from 0 to the buffer's byteLength " + Str(length));
+      continue;
+    }
+    for (size_t v = 0; v < ArraySize(root_, "bufferViews"); ++v) {
+      const J* bv = Elem(root_, "bufferViews", int64_t(v));
+      int64_t vb = -1, off = 0, len = 0;
+      if (!IsInt(Get(bv, "buffer"), &vb) || vb != int64_t(b)) continue;
+      IsInt(Get(bv, "byteOffset"), &off);
+      IsInt(Get(bv, "byteLength"), &len);
+      if (off + len <= n) continue;
+      auto it = other.find(int64_t(v));
+      if (it != other.end()) {
+        Add("FALLBACK_BUFFER_INVALID", bp + "/fallbackByteOffset",
+            "bufferViews[" + Str(int64_t(v)) + "] (bytes " + Str(off) + " .. " + Str(off + len - 1) +
+                ") lies at or after fallbackByteOffset " + Str(n) + " but is used by " + it->second +
+                ", which a loader with the extension needs");
+        break;
       }
     }
   }
@@ -1353,8 +1561,14 @@ void Validator::Run() {
     if (!x.json_ok) continue;
     CheckChannelsAndWeights(x);
     CheckFallbackDeclared(x);
+    if (!x.form)
+      Add("DECODED_FORM_LEGACY", x.ptr,
+          "the extension object has no decodedForm: a file of the earlier form (extension version 1), "
+          "whose integer targets make the bounds engines derive from min/max far too large; it is read "
+          "with c = 0, D = 1, e = 0 (spec section 14)");
     CheckStream(&x);
   }
+  CheckFallbackBuffers();
 }
 
 std::string NowIso() {

@@ -59,8 +59,9 @@ const std::vector<CodeInfo>& Codes() {
       {"WEIGHTS_CHANNEL_UNLISTED", kError, "R19",
        "A weights channel targeting the mesh uses a sampler that is not one of its clips."},
       {"DEFAULT_WEIGHTS_INVALID", kError, "R20",
-       "mesh.weights or the weights of a node using the mesh do not have 3K + 3 elements, all "
-       "0."},
+       "mesh.weights or the weights of a node using the mesh are not the 3K + 3 weights of codec "
+       "frame 0 (3K zeros, then -c/D; all zeros in files without decodedForm), or mesh.weights is "
+       "missing in a file with decodedForm."},
       {"STREAM_INVALID", kError, "R21",
        "The decoder rejects the stream (Appendix A); the message names the section and gives "
        "the decoder's result code and message."},
@@ -73,11 +74,24 @@ const std::vector<CodeInfo>& Codes() {
       {"CONNECTIVITY_LAYOUT_INVALID", kError, "R24",
        "With sections.connectivity, the mesh does not have exactly one primitive, the primitive "
        "has a vertexMap, its POSITION count is not vertexCount, or its indices accessor is "
-       "missing, not SCALAR UNSIGNED_INT (UNSIGNED_SHORT when vertexCount <= 65536), has a "
+       "missing, not SCALAR UNSIGNED_INT (UNSIGNED_SHORT when vertexCount <= 65535), has a "
        "bufferView or sparse, or its count is not 3T."},
       {"CONNECTIVITY_MISMATCH", kError, "R25",
        "sections.connectivity is present but the HEADER lacks the connectivity flag (flags bit "
        "0), or the flag is set but sections.connectivity is absent."},
+      {"DECODED_ACCESSOR_SPARSE", kError, "R26",
+       "An accessor of the decoded form (base or target POSITION, clip output, indices with "
+       "sections.connectivity) has sparse."},
+      {"STREAM_FEATURES_MISMATCH", kError, "R27",
+       "streamFeatures does not name exactly the features the HEADER's flags set (bit 0 "
+       "connectivity, bit 1 staticTables)."},
+      {"FALLBACK_BUFFER_INVALID", kError, "R28",
+       "A buffer's fallback marker has no fallbackByteOffset from 0 to byteLength, or a buffer view "
+       "at or after it is used by something other than an accessor of the decoded form."},
+      {"DERIVED_BOUNDS_INVALID", kError, "R29",
+       "In a file with decodedForm, the box derived from a primitive's base and target POSITION "
+       "min/max (base box grown per axis by the largest |min|, |max| of its targets) does not "
+       "contain the primitive's decoded positions in every codec frame."},
       // The validator's own codes (no rule of the spec).
       {"FILE_INVALID", kError, "",
        "The file cannot be read or parsed: not JSON, not a valid GLB container, nested too "
@@ -86,6 +100,10 @@ const std::vector<CodeInfo>& Codes() {
        "Core glTF data that the extension's checks need is missing or out of range (a buffer "
        "that cannot be loaded, an accessor outside its buffer view, an index out of range); "
        "the checks that need it are skipped."},
+      {"DECODED_FORM_LEGACY", kWarning, "",
+       "The extension object has no decodedForm: a file of the earlier form (extension version "
+       "1), read with c = 0, D = 1, e = 0; the bounds engines derive from its min/max are far "
+       "too large. Re-pack it or unpack it."},
       {"KHRONOS_VALIDATOR_SKIPPED", kInfo, "",
        "The Khronos glTF-Validator was not run (node or tools/node/node_modules/gltf-validator "
        "missing, or --no-khronos): core glTF is not checked."},

@@ -237,6 +237,7 @@ const char* kPackHelp =
     "  --levels N         at most N decimation levels (0: none; default: encoder's choice)\n"
     "  --required         write extensionsRequired and no fallback data (smallest file); the\n"
     "                     triangles then go into the stream and the vertices are reordered\n"
+    "  --fallback         with the fallback data (the default today)\n"
     "  --keep-vertex-order  with --required: keep the input's vertex order and plain indices\n"
     "  --fast-decode      static-table coding of the basis and coefficients (bitstream 1.2,\n"
     "                     spec A.16) and no decimation levels unless --levels is given: the\n"
@@ -251,8 +252,9 @@ int CmdPack(int argc, char** argv) {
   if (!ParseArgs(argc, argv, 2,
                  {{"--out", true}, {"--frames", true}, {"--fps", true}, {"--target-kg", true},
                   {"--max-error", true}, {"--basis", true}, {"--step", true}, {"--levels", true},
-                  {"--required", false}, {"--keep-vertex-order", false}, {"--fast-decode", false}, {"--json", false},
-                  {"--quiet", false}, {"--help", false}},
+                  {"--required", false}, {"--fallback", false}, {"--keep-vertex-order", false},
+                  {"--fast-decode", false}, {"--json", false}, {"--quiet", false}, {"--help", false},
+                  {"--legacy-form", false}},
                  &a, &err))
     return Usage("pack", err);
   if (a.has("--help")) {
@@ -265,6 +267,9 @@ int CmdPack(int argc, char** argv) {
   if (!IsGltfPath(out)) return Usage("pack", "-o must end in .glb or .gltf: " + out);
   PackOptions po;
   po.required = a.has("--required");
+  if (po.required && a.has("--fallback")) return Usage("pack", "--required and --fallback exclude each other");
+  // Not in the help: the earlier decoded form (extension version 1), for tests of its readers.
+  po.legacy_form = a.has("--legacy-form");
   po.keep_vertex_order = a.has("--keep-vertex-order");
   po.encoder.static_tables = a.has("--fast-decode");
   po.progress = !a.has("--quiet");

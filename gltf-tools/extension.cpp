@@ -2,6 +2,8 @@
 #include "extension.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <set>
 
 namespace mpgltf {
@@ -28,6 +30,15 @@ std::vector<int*> MeshExtension::view_refs() {
 }
 
 bool HasExtension(const tinygltf::Mesh& mesh) { return mesh.extensions.count(kExtensionName) > 0; }
+
+double ShortestFloat(float f) {
+  char buf[32];
+  for (int p = 6; p <= 9; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", p, double(f));
+    if (float(std::strtod(buf, nullptr)) == f) break;
+  }
+  return std::strtod(buf, nullptr);
+}
 
 nlohmann::ordered_json ToJson(const MeshExtension& e) {
   nlohmann::ordered_json o;
@@ -56,6 +67,19 @@ nlohmann::ordered_json ToJson(const MeshExtension& e) {
   o["quantizationStep"] = e.step;
   if (e.kg_error >= 0) o["kgError"] = e.kg_error;
   if (e.max_error >= 0) o["maxError"] = e.max_error;
+  if (e.has_features) o["streamFeatures"] = e.features;
+  if (e.form.present) {
+    nlohmann::ordered_json off = nlohmann::ordered_json::array(), sc = nlohmann::ordered_json::array(),
+                           ex = nlohmann::ordered_json::array();
+    for (int a = 0; a < 3; ++a) {
+      const double c = ShortestFloat(e.form.offset[a]);
+      if (c == std::floor(c) && std::fabs(c) < 1e15) off.push_back(int64_t(c)); else off.push_back(c);
+      const double d = ShortestFloat(e.form.mean_scale[a]);
+      if (d == std::floor(d) && std::fabs(d) < 1e15) sc.push_back(int64_t(d)); else sc.push_back(d);
+      ex.push_back(e.form.exponent[a]);
+    }
+    o["decodedForm"] = {{"baseOffset", off}, {"meanScale", sc}, {"basisExponent", ex}};
+  }
   return o;
 }
 
@@ -233,6 +257,48 @@ Status ParseExtension(const Document& doc, int mesh_index, MeshExtension* e) {
       p.Fail("EXT_PROPERTY_INVALID", std::string(".") + key + ": not a non-negative number");
     else
       (std::string(key) == "kgError" ? e->kg_error : e->max_error) = v.get<double>();
+  }
+  // Version 2 (spec 3.1): streamFeatures and decodedForm, both or neither (a file without
+  // them is of the earlier form, read as c = 0, D = 1, exponent 0).
+  const bool has_form = o.contains("decodedForm"), has_features = o.contains("streamFeatures");
+  if (has_form != has_features)
+    p.Fail("EXT_PROPERTY_INVALID", std::string(has_form ? ".streamFeatures" : ".decodedForm") +
+                                       ": missing (decodedForm and streamFeatures go together)");
+  if (has_features) {
+    const Json& f = o["streamFeatures"];
+    e->has_features = true;
+    std::set<std::string> seen_features;
+    if (!f.is_array()) p.Fail("EXT_PROPERTY_INVALID", ".streamFeatures: not an array");
+    for (size_t i = 0; f.is_array() && i < f.size(); ++i) {
+      if (!f[i].is_string() || !seen_features.insert(f[i].get<std::string>()).second) {
+        p.Fail("EXT_PROPERTY_INVALID", ".streamFeatures[" + std::to_string(i) + "]: not a string, or listed twice");
+        break;
+      }
+      e->features.push_back(f[i].get<std::string>());
+    }
+  }
+  if (has_form) {
+    const Json& d = o["decodedForm"];
+    auto triple = [&](const char* key, auto check, auto store) {
+      if (!d.is_object() || !d.contains(key) || !d[key].is_array() || d[key].size() != 3) {
+        p.Fail("EXT_PROPERTY_INVALID", std::string(".decodedForm.") + key + ": missing or not an array of 3");
+        return;
+      }
+      for (int a = 0; a < 3; ++a)
+        if (!d[key][a].is_number() || !check(d[key][a].get<double>())) {
+          p.Fail("EXT_PROPERTY_INVALID", std::string(".decodedForm.") + key + "[" + std::to_string(a) + "]: out of range");
+          return;
+        } else {
+          store(a, d[key][a].get<double>());
+        }
+    };
+    e->form.present = true;
+    triple("baseOffset", [](double v) { return std::isfinite(v) && std::fabs(v) < 3.4e38; },
+           [&](int a, double v) { e->form.offset[a] = float(v); });
+    triple("meanScale", [](double v) { return std::isfinite(v) && v > 0 && v < 3.4e38 && float(v) > 0; },
+           [&](int a, double v) { e->form.mean_scale[a] = float(v); });
+    triple("basisExponent", [](double v) { return v == std::floor(v) && v >= -126 && v <= 103; },
+           [&](int a, double v) { e->form.exponent[a] = int(v); });
   }
   return p.status;
 }

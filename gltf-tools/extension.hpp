@@ -18,6 +18,21 @@ struct ExtClip {
   uint32_t frame_count = 0;
 };
 
+// The scaling of the decoded form (spec section 2): the base is frame 0 moved by `offset`
+// (c), the three mean targets move every vertex by `mean_scale` (D) along their axis, and
+// target 3k + a holds q_vk * 2^exponent[a]. Files of the earlier form (no `decodedForm`
+// property, extension version 1) are the case c = 0, D = 1, exponent 0, `present` false.
+struct DecodedForm {
+  bool present = false;
+  float offset[3] = {0, 0, 0};
+  float mean_scale[3] = {1, 1, 1};
+  int exponent[3] = {0, 0, 0};
+};
+
+// HEADER flags bits and their names in `streamFeatures` (spec 3.1).
+constexpr const char* kFeatureConnectivity = "connectivity";  // flags bit 0, bitstream 1.1
+constexpr const char* kFeatureStaticTables = "staticTables";  // flags bit 1, bitstream 1.2
+
 struct MeshExtension {
   uint32_t vertex_count = 0;  // welded codec vertices (V)
   uint32_t frame_count = 0;   // F
@@ -32,6 +47,10 @@ struct MeshExtension {
   double step = 0.0;
   double kg_error = -1.0;   // encoder-measured, -1 if absent
   double max_error = -1.0;  // encoder-measured, relative to bbox diagonal, -1 if absent
+  DecodedForm form;
+  // streamFeatures (version 2; absent in files of the earlier form: has_features false).
+  bool has_features = false;
+  std::vector<std::string> features;
 
   // All section views in stream order (header, [connectivity], basis, grouping, coarse,
   // level n .. 1).
@@ -49,6 +68,10 @@ nlohmann::ordered_json ToJson(const MeshExtension& ext);
 // rules (types, ranges, references). The error message starts with the rule's code name
 // ("MESH_EXT_SECTION_MISSING: ...") and names the file and mesh.
 Status ParseExtension(const Document& doc, int mesh, MeshExtension* ext);
+
+// The shortest decimal that reads back as the same float32, as a double (JSON numbers of
+// float32 values: accessor min/max, decodedForm).
+double ShortestFloat(float f);
 
 // True if the mesh carries the extension object.
 bool HasExtension(const tinygltf::Mesh& mesh);

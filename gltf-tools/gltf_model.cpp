@@ -449,7 +449,9 @@ int AddIndexAccessor(tinygltf::Model* m, const std::vector<uint32_t>& values, ui
   tinygltf::Accessor a;
   a.type = TINYGLTF_TYPE_SCALAR;
   a.count = values.size();
-  if (max_value < 65536) {
+  // Core glTF forbids the largest value of the component type in indices (primitive
+  // restart): UNSIGNED_SHORT holds at most 65534.
+  if (max_value < 65535) {
     std::vector<uint16_t> v(values.begin(), values.end());
     a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
     a.bufferView = AddBufferView(m, v.data(), v.size() * 2, target);
@@ -465,7 +467,7 @@ int AddIndexAccessorWithoutData(tinygltf::Model* m, size_t count, uint32_t max_v
   tinygltf::Accessor a;
   a.type = TINYGLTF_TYPE_SCALAR;
   a.count = count;
-  a.componentType = max_value < 65536 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  a.componentType = max_value < 65535 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
   m->accessors.push_back(std::move(a));
   return int(m->accessors.size()) - 1;
 }

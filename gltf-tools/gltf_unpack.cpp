@@ -105,7 +105,7 @@ Status DecodeMeshExtension(const Document& doc, int mesh_index, const MeshExtens
           ia.count != 3 * size_t(info.triangle_count) ||
           (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
            ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) ||
-          (ia.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && V > 65536))
+          (ia.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && V > 65535))
         return fail("CONNECTIVITY_LAYOUT_INVALID",
                     pw + ".indices: with sections.connectivity it must be an unsigned SCALAR accessor without "
                          "bufferView or sparse, count 3T = " + std::to_string(3 * size_t(info.triangle_count)));
@@ -239,26 +239,147 @@ void DecodedFrame(const DecodedMesh& d, uint32_t g, std::vector<float>* out) {
     }
 }
 
+void ComputeVertexRanges(const DecodedMesh& d, VertexRanges* out) {
+  const uint32_t K = d.info.basis_count, F = d.info.frame_count, V = d.info.vertex_count;
+  const double step = d.info.coefficient_step;
+  out->lo.assign(size_t(V) * 3, INFINITY);
+  out->hi.assign(size_t(V) * 3, -INFINITY);
+  out->frame0.assign(size_t(V) * 3, 0.0);
+  out->magnitude = 0;
+  std::vector<double> c(K);
+  for (uint32_t v = 0; v < V; ++v) {
+    for (uint32_t k = 0; k < K; ++k) {
+      const size_t i = size_t(v) * K + k;
+      c[k] = d.quantized.empty() ? double(d.coefficients[i]) : double(d.quantized[i]) * step;
+    }
+    for (uint32_t a = 0; a < 3; ++a) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (uint32_t g = 0; g < F; ++g) {
+        double p = d.mean[size_t(a) * F + g];
+        for (uint32_t k = 0; k < K; ++k) p += c[k] * double(d.basis[size_t(k) * 3 * F + size_t(a) * F + g]);
+        if (g == 0) out->frame0[size_t(v) * 3 + a] = p;
+        lo = std::min(lo, p);
+        hi = std::max(hi, p);
+      }
+      out->lo[size_t(v) * 3 + a] = lo;
+      out->hi[size_t(v) * 3 + a] = hi;
+      out->magnitude = std::max({out->magnitude, std::fabs(lo), std::fabs(hi)});
+    }
+  }
+}
+
+namespace {
+
+// The smallest float32 >= x (x finite, >= 0).
+float RoundUp(double x) {
+  float f = float(x);
+  if (double(f) < x) f = std::nextafter(f, INFINITY);
+  return f;
+}
+
+}  // namespace
+
+DecodedForm ChooseDecodedForm(const DecodedMesh& d, const VertexRanges& r) {
+  DecodedForm form;
+  form.present = true;
+  // Over the vertices the primitives use (every codec vertex is used by at least one).
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  double f0lo[3] = {INFINITY, INFINITY, INFINITY}, f0hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  int32_t qmax = 0;
+  const uint32_t K = d.info.basis_count;
+  for (const std::vector<uint32_t>& map : d.vertex_maps)
+    for (uint32_t v : map) {
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], r.lo[size_t(v) * 3 + a]);
+        hi[a] = std::max(hi[a], r.hi[size_t(v) * 3 + a]);
+        f0lo[a] = std::min(f0lo[a], r.frame0[size_t(v) * 3 + a]);
+        f0hi[a] = std::max(f0hi[a], r.frame0[size_t(v) * 3 + a]);
+      }
+      for (uint32_t k = 0; k < K && !d.quantized.empty(); ++k)
+        qmax = std::max(qmax, std::abs(d.quantized[size_t(v) * K + k]));
+    }
+  if (!(lo[0] <= hi[0])) return form;  // no vertex: nothing to bound
+  // Section 10's position tolerance: a conforming decoder's positions stay within it.
+  const double pad = std::ldexp(1.0, -16) * (1.0 + r.magnitude);
+  for (int a = 0; a < 3; ++a) {
+    form.offset[a] = float(0.5 * (lo[a] + hi[a]) - 0.5 * (f0lo[a] + f0hi[a]));
+    // Per primitive: the mean targets must reach from the base box to the padded animated box.
+    double need = pad;
+    for (const std::vector<uint32_t>& map : d.vertex_maps) {
+      double plo = INFINITY, phi = -INFINITY, blo = INFINITY, bhi = -INFINITY;
+      for (uint32_t v : map) {
+        plo = std::min(plo, r.lo[size_t(v) * 3 + a]);
+        phi = std::max(phi, r.hi[size_t(v) * 3 + a]);
+        const double b = double(float(r.frame0[size_t(v) * 3 + a] + double(form.offset[a])));
+        blo = std::min(blo, b);
+        bhi = std::max(bhi, b);
+      }
+      if (map.empty()) continue;
+      need = std::max({need, blo - (plo - pad), (phi + pad) - bhi});
+    }
+    form.mean_scale[a] = RoundUp(need);
+    // The largest power of two that keeps every basis target within D_a.
+    int e = 0;
+    if (qmax > 0) {
+      e = int(std::floor(std::log2(double(form.mean_scale[a]) / qmax)));
+      while (e > -126 && std::ldexp(double(qmax), e) > double(form.mean_scale[a])) --e;
+      while (e < 103 && std::ldexp(double(qmax), e + 1) <= double(form.mean_scale[a])) ++e;
+      e = std::clamp(e, -126, 103);
+    }
+    form.exponent[a] = e;
+  }
+  return form;
+}
+
+std::vector<double> RestWeights(const DecodedMesh& d, const DecodedForm& form) {
+  const uint32_t K = d.info.basis_count;
+  std::vector<double> w(3 * size_t(K) + 3, 0.0);
+  for (int a = 0; a < 3; ++a) {
+    const float x = float(-double(form.offset[a]) / double(form.mean_scale[a]));
+    w[3 * size_t(K) + a] = x == 0.0f ? 0.0 : double(x);  // never -0
+  }
+  return w;
+}
+
+std::vector<std::string> StreamFeatures(const mpk_info& info) {
+  std::vector<std::string> f;
+  if (info.has_connectivity) f.push_back(kFeatureConnectivity);
+  if (info.has_static_tables) f.push_back(kFeatureStaticTables);
+  return f;
+}
+
 void ApplyDecoded(tinygltf::Model* m, int mesh_index, const MeshExtension& e, const DecodedMesh& d,
-                  bool with_data) {
+                  const DecodedForm& form, bool with_data) {
   const uint32_t K = d.info.basis_count, F = d.info.frame_count;
   const uint32_t T = 3 * K + 3;
   const double step = d.info.coefficient_step;
-  // Target values: the quantized integers q_vk (exact in float32 below 2^24: short JSON
-  // min/max, and fallback data that compresses well under gzip).
-  auto target_value = [&](uint32_t v, uint32_t k) -> float {
+  // Target values: the quantized integers q_vk times 2^e_a, exact in float32 (|q| < 2^24 by
+  // A.9, e_a in [-126, 103]).
+  auto target_value = [&](uint32_t v, uint32_t k, int a) -> float {
     size_t i = size_t(v) * K + k;
-    return d.quantized.empty() ? float(double(d.coefficients[i]) / step) : float(d.quantized[i]);
+    const double q = d.quantized.empty() ? std::nearbyint(double(d.coefficients[i]) / step) : double(d.quantized[i]);
+    return float(std::ldexp(q, form.exponent[a]));
   };
-  std::vector<float> frame0;
-  DecodedFrame(d, 0, &frame0);
+  // Frame 0 in f64, moved by c and rounded once (c = 0 in the earlier form).
+  const uint32_t V = d.info.vertex_count;
+  std::vector<double> p0(size_t(V) * 3);
+  for (uint32_t v = 0; v < V; ++v)
+    for (uint32_t a = 0; a < 3; ++a) {
+      double p = d.mean[size_t(a) * F];
+      for (uint32_t k = 0; k < K; ++k) {
+        const size_t i = size_t(v) * K + k;
+        const double c = d.quantized.empty() ? double(d.coefficients[i]) : double(d.quantized[i]) * step;
+        p += c * d.basis[size_t(k) * 3 * F + size_t(a) * F];
+      }
+      p0[size_t(v) * 3 + a] = p;
+    }
   tinygltf::Mesh& mesh = m->meshes[mesh_index];
   for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
     const std::vector<uint32_t>& map = d.vertex_maps[pi];
     size_t n = map.size();
     std::vector<float> base(n * 3), target(n * 3);
     for (size_t i = 0; i < n; ++i)
-      for (int a = 0; a < 3; ++a) base[i * 3 + a] = frame0[size_t(map[i]) * 3 + a];
+      for (int a = 0; a < 3; ++a) base[i * 3 + a] = float(p0[size_t(map[i]) * 3 + a] + double(form.offset[a]));
     tinygltf::Primitive& p = mesh.primitives[pi];
     if (e.connectivity >= 0) {
       // The triangles are the stream's (spec 3.2): data for the fallback or unpacked form,
@@ -273,9 +394,9 @@ void ApplyDecoded(tinygltf::Model* m, int mesh_index, const MeshExtension& e, co
     p.targets.assign(T, {});
     for (uint32_t t = 0; t < T; ++t) {
       std::fill(target.begin(), target.end(), 0.0f);
-      uint32_t axis = t % 3;
+      const int axis = int(t % 3);
       for (size_t i = 0; i < n; ++i)
-        target[i * 3 + axis] = t < 3 * K ? target_value(map[i], t / 3) : 1.0f;
+        target[i * 3 + axis] = t < 3 * K ? target_value(map[i], t / 3, axis) : form.mean_scale[axis];
       p.targets[t]["POSITION"] = AddFloatAccessor(m, with_data ? target.data() : nullptr, n,
                                                   TINYGLTF_TYPE_VEC3, target.data(),
                                                   TINYGLTF_TARGET_ARRAY_BUFFER);
@@ -289,16 +410,18 @@ void ApplyDecoded(tinygltf::Model* m, int mesh_index, const MeshExtension& e, co
       for (uint32_t k = 0; k < K; ++k)
         for (uint32_t a = 0; a < 3; ++a) {
           const float* b = d.basis.data() + size_t(k) * 3 * F + size_t(a) * F;
-          dst[3 * k + a] = float(step * (double(b[g]) - double(b[0])));
+          dst[3 * k + a] = float(std::ldexp(step * (double(b[g]) - double(b[0])), -form.exponent[a]));
         }
-      for (uint32_t a = 0; a < 3; ++a) dst[3 * K + a] = d.mean[size_t(a) * F + g] - d.mean[size_t(a) * F];
+      for (uint32_t a = 0; a < 3; ++a)
+        dst[3 * K + a] = float((double(d.mean[size_t(a) * F + g]) - double(d.mean[size_t(a) * F]) -
+                                double(form.offset[a])) / double(form.mean_scale[a]));
     }
     m->animations[c.animation].samplers[c.sampler].output =
         AddFloatAccessor(m, with_data ? w.data() : nullptr, w.size(), TINYGLTF_TYPE_SCALAR);
   }
-  mesh.weights.assign(T, 0.0);
+  mesh.weights = RestWeights(d, form);
   for (tinygltf::Node& node : m->nodes)
-    if (node.mesh == mesh_index && !node.weights.empty()) node.weights.assign(T, 0.0);
+    if (node.mesh == mesh_index && !node.weights.empty()) node.weights = mesh.weights;
 }
 
 Status CheckDocumentRules(const Document& doc, const std::vector<std::pair<int, MeshExtension>>& exts,
@@ -351,24 +474,39 @@ Status CheckDocumentRules(const Document& doc, const std::vector<std::pair<int, 
                                                       std::to_string(c) + "] drives " + mw +
                                                       " with a sampler not in its clips");
       }
-    // R20: default weights.
-    auto zeros = [&](const std::vector<double>& w) {
-      if (w.empty()) return true;
+    // R27: streamFeatures names the HEADER's feature flags (version 2).
+    if (e.has_features) {
+      const std::vector<std::string> want = StreamFeatures(d.info);
+      std::vector<std::string> got = e.features;
+      std::sort(got.begin(), got.end());
+      std::vector<std::string> sorted_want = want;
+      std::sort(sorted_want.begin(), sorted_want.end());
+      if (got != sorted_want)
+        return fail("STREAM_FEATURES_MISMATCH", mw + ".extensions." + kExtensionName +
+                                                    ".streamFeatures: does not name exactly the HEADER's features");
+    }
+    // R20: default weights: the rest weights (3K + 3 zeros in the earlier form).
+    const std::vector<double> rest = RestWeights(d, e.form);
+    double rest_magnitude = 0;
+    for (double x : rest) rest_magnitude = std::max(rest_magnitude, std::fabs(x));
+    auto rest_ok = [&](const std::vector<double>& w) {
+      if (w.empty()) return !e.form.present;
       if (w.size() != T) return false;
-      for (double x : w)
-        if (x != 0.0) return false;
+      for (size_t t = 0; t < T; ++t)
+        if (!(std::fabs(w[t] - rest[t]) <= std::ldexp(1.0, -16) * (1.0 + rest_magnitude))) return false;
       return true;
     };
-    if (!zeros(m.meshes[mi].weights)) return fail("DEFAULT_WEIGHTS_INVALID", mw + ".weights: must be 3K+3 zeros");
+    if (!rest_ok(m.meshes[mi].weights))
+      return fail("DEFAULT_WEIGHTS_INVALID", mw + ".weights: must be the 3K+3 weights of codec frame 0");
     for (size_t n = 0; n < m.nodes.size(); ++n)
-      if (m.nodes[n].mesh == mi && !zeros(m.nodes[n].weights))
-        return fail("DEFAULT_WEIGHTS_INVALID", "nodes[" + std::to_string(n) + "].weights: must be 3K+3 zeros");
+      if (m.nodes[n].mesh == mi && !m.nodes[n].weights.empty() && !rest_ok(m.nodes[n].weights))
+        return fail("DEFAULT_WEIGHTS_INVALID", "nodes[" + std::to_string(n) + "].weights: must be the 3K+3 weights of codec frame 0");
     // R2, R22, R23: compare with the decoded form computed here.
     tinygltf::Model ref;
     ref.meshes = m.meshes;
     ref.animations = m.animations;
     ref.nodes = m.nodes;
-    ApplyDecoded(&ref, mi, e, d, true);
+    ApplyDecoded(&ref, mi, e, d, e.form, true);
     std::vector<std::pair<int, int>> pairs;  // (file accessor, reference accessor)
     std::vector<std::string> names;
     std::vector<bool> exact;
@@ -396,6 +534,15 @@ Status CheckDocumentRules(const Document& doc, const std::vector<std::pair<int, 
     auto close = [](double a, double b, bool ex, double magnitude) {
       return ex ? float(a) == float(b) : std::fabs(a - b) <= std::ldexp(1.0, -16) * (1.0 + magnitude);
     };
+    // R26: no decoded-form accessor is sparse (the indices too, with sections.connectivity).
+    for (size_t pi = 0; pi < m.meshes[mi].primitives.size() && e.connectivity >= 0; ++pi) {
+      const int ia = m.meshes[mi].primitives[pi].indices;
+      if (ia >= 0 && ia < int(m.accessors.size()) && m.accessors[size_t(ia)].sparse.isSparse)
+        return fail("DECODED_ACCESSOR_SPARSE", mw + ".primitives[" + std::to_string(pi) + "].indices: sparse");
+    }
+    for (size_t i = 0; i < pairs.size(); ++i)
+      if (m.accessors[pairs[i].first].sparse.isSparse)
+        return fail("DECODED_ACCESSOR_SPARSE", names[i] + ": an accessor of the decoded form must not be sparse");
     for (size_t i = 0; i < pairs.size(); ++i) {
       const tinygltf::Accessor& fa = m.accessors[pairs[i].first];
       const tinygltf::Accessor& ra = ref.accessors[pairs[i].second];
@@ -429,6 +576,29 @@ Status CheckDocumentRules(const Document& doc, const std::vector<std::pair<int, 
                                                std::to_string(got[k]) + ", the decoded form has " +
                                                std::to_string(want[k]));
     }
+    // R29 (version 2): the box an engine derives from min/max (base box grown per axis by the
+    // largest |min|, |max| over the targets) contains every decoded frame of the primitive.
+    if (e.form.present) {
+      VertexRanges r;
+      ComputeVertexRanges(d, &r);
+      for (size_t pi = 0; pi < m.meshes[mi].primitives.size(); ++pi) {
+        const tinygltf::Primitive& fp = m.meshes[mi].primitives[pi];
+        const tinygltf::Accessor& ba = m.accessors[size_t(fp.attributes.at("POSITION"))];
+        double grow[3] = {0, 0, 0};
+        for (const auto& t : fp.targets) {
+          const tinygltf::Accessor& ta = m.accessors[size_t(t.at("POSITION"))];
+          for (size_t a = 0; a < 3 && ta.minValues.size() == 3 && ta.maxValues.size() == 3; ++a)
+            grow[a] = std::max({grow[a], std::fabs(ta.minValues[a]), std::fabs(ta.maxValues[a])});
+        }
+        for (uint32_t v : d.vertex_maps[pi])
+          for (size_t a = 0; a < 3; ++a)
+            if (!(r.lo[size_t(v) * 3 + a] >= ba.minValues[a] - grow[a] && r.hi[size_t(v) * 3 + a] <= ba.maxValues[a] + grow[a]))
+              return fail("DERIVED_BOUNDS_INVALID", mw + ".primitives[" + std::to_string(pi) +
+                                                        "]: the box derived from the POSITION and target min/max "
+                                                        "does not contain codec vertex " + std::to_string(v) +
+                                                        " on axis " + std::to_string(a) + " in every frame");
+      }
+    }
   }
   return Status::Ok();
 }
@@ -455,7 +625,11 @@ Status UnpackDocument(Document* doc, int levels, std::vector<std::string>* notes
     DecodedMesh d;
     s = DecodeMeshExtension(*doc, pe.first, pe.second, levels, true, &d);
     if (!s.ok()) return s;
-    ApplyDecoded(&doc->model, pe.first, pe.second, d, true);
+    // The unpacked file gets the scaling of the current form, chosen for what was decoded
+    // (also for a file of the earlier form, and for a partial decode with --level).
+    VertexRanges r;
+    ComputeVertexRanges(d, &r);
+    ApplyDecoded(&doc->model, pe.first, pe.second, d, ChooseDecodedForm(d, r), true);
     doc->model.meshes[pe.first].extensions.erase(kExtensionName);
     if (notes)
       notes->push_back(MeshName(doc->model, pe.first) + ": " + std::to_string(d.levels_decoded) +

@@ -1,11 +1,14 @@
 // Decoding the extension into standard glTF (spec/README.md, "Decoded form").
 //
-// The decoded form of a mesh with K basis vectors and coefficient step s: every primitive
-// keeps its attributes, its POSITION becomes frame 0 of the decoded sequence, and it has 3K+3
-// POSITION morph targets: target 3k+a moves vertex v by q_vk (the quantized integer
-// coefficient) along axis a, targets 3K+a move every vertex by one unit along axis a. Each
-// clip's sampler output holds, at clip frame j (codec frame g = first + j),
-//   w[3k+a] = s * (B_k[a][g] - B_k[a][0]),  w[3K+a] = m[a][g] - m[a][0].
+// The decoded form of a mesh with K basis vectors, coefficient step s and the scaling of
+// spec section 2 (DecodedForm: base offset c, mean scale D, basis exponents e): every
+// primitive keeps its attributes, its POSITION becomes frame 0 of the decoded sequence moved
+// by c, and it has 3K+3 POSITION morph targets: target 3k+a moves vertex v by q_vk * 2^e_a
+// along axis a, targets 3K+a move every vertex by D_a along axis a. Each clip's sampler
+// output holds, at clip frame j (codec frame g = first + j),
+//   w[3k+a] = s * (B_k[a][g] - B_k[a][0]) * 2^-e_a,  w[3K+a] = (m[a][g] - m[a][0] - c_a) / D_a,
+// and mesh.weights are the weights of codec frame 0 (so the rest pose is frame 0). With
+// c = 0, D = 1, e = 0 this is the form of files without `decodedForm` (extension version 1).
 // The same code writes pack's fallback data and unpack's output.
 #pragma once
 
@@ -35,11 +38,31 @@ struct DecodedMesh {
 Status DecodeMeshExtension(const Document& doc, int mesh, const MeshExtension& ext, int levels,
                            bool check_targets, DecodedMesh* out);
 
+// Per codec vertex and axis, the smallest and largest decoded coordinate over all codec frames
+// and the frame-0 coordinate, in f64 from m, B_k, s and q (spec section 10); 3 per vertex.
+struct VertexRanges {
+  std::vector<double> lo, hi, frame0;
+  double magnitude = 0;  // the largest |coordinate| over all vertices and frames
+};
+void ComputeVertexRanges(const DecodedMesh& d, VertexRanges* out);
+
+// The writer's scaling (spec section 2): the base box centred in the animated box, the mean
+// targets covering the difference, the basis targets scaled by powers of two to stay within
+// it, all padded by the position tolerance of section 10 so that the box an engine derives
+// from min/max (three.js computeBounds) contains every decoded frame.
+DecodedForm ChooseDecodedForm(const DecodedMesh& d, const VertexRanges& ranges);
+
+// The weights of codec frame 0 (mesh.weights of the decoded form): 3K zeros, then -c_a/D_a.
+std::vector<double> RestWeights(const DecodedMesh& d, const DecodedForm& form);
+
+// The HEADER flags as streamFeatures names (spec 3.1), in flag-bit order.
+std::vector<std::string> StreamFeatures(const mpk_info& info);
+
 // Writes the decoded form into the model: new POSITION, target and weight-output accessors
-// (with data when `with_data`, else without buffer view and with min/max only), default
-// weights of the mesh and of its nodes set to zero.
+// (with data when `with_data`, else without buffer view and with min/max only), the default
+// weights of the mesh (and of its nodes that have weights) set to the rest weights.
 void ApplyDecoded(tinygltf::Model* model, int mesh, const MeshExtension& ext,
-                  const DecodedMesh& decoded, bool with_data);
+                  const DecodedMesh& decoded, const DecodedForm& form, bool with_data);
 
 // Decoded positions of every codec vertex at codec frame g (3 floats each).
 void DecodedFrame(const DecodedMesh& d, uint32_t g, std::vector<float>* out);

@@ -46,6 +46,69 @@ void EraseTargetNames(tinygltf::Mesh* mesh) {
 
 }  // namespace
 
+int64_t LayOutForProgressiveLoading(tinygltf::Model* m, const std::vector<MeshExtension>& exts,
+                                    const std::vector<int>& mesh_indices) {
+  if (m->buffers.size() != 1) return -1;
+  // Rank of every buffer view: 0 what the first display needs besides the stream (indices,
+  // vertex maps, static attributes, animation times, images, other meshes), 1 HEADER,
+  // CONNECTIVITY, BASIS, GROUPING, COARSE of each mesh, 2 the LEVEL sections, 3 fallback data.
+  std::vector<int> rank(m->bufferViews.size(), 0);
+  std::vector<size_t> order_key(m->bufferViews.size());
+  for (size_t v = 0; v < order_key.size(); ++v) order_key[v] = v;
+  size_t key = order_key.size();
+  for (const MeshExtension& e : exts)
+    for (int v : {e.header, e.connectivity, e.basis, e.grouping, e.coarse})
+      if (v >= 0 && v < int(rank.size())) rank[size_t(v)] = 1, order_key[size_t(v)] = key++;
+  for (const MeshExtension& e : exts)
+    for (int v : e.levels)
+      if (v >= 0 && v < int(rank.size())) rank[size_t(v)] = 2, order_key[size_t(v)] = key++;
+  // The decoded form's accessors of the compressed meshes: fallback data only if no other
+  // accessor or image shares the view.
+  std::vector<int> fallback_users(m->bufferViews.size(), 0), other_users(m->bufferViews.size(), 0);
+  std::vector<bool> decoded_accessor(m->accessors.size(), false);
+  auto mark = [&](int a) {
+    if (a >= 0 && a < int(decoded_accessor.size())) decoded_accessor[size_t(a)] = true;
+  };
+  for (int mi : mesh_indices) {
+    if (mi < 0 || mi >= int(m->meshes.size())) continue;
+    for (const tinygltf::Primitive& p : m->meshes[size_t(mi)].primitives) {
+      auto it = p.attributes.find("POSITION");
+      if (it != p.attributes.end()) mark(it->second);
+      for (const auto& t : p.targets)
+        for (const auto& kv : t) mark(kv.second);
+    }
+  }
+  for (const MeshExtension& e : exts)
+    for (const ExtClip& c : e.clips) mark(m->animations[size_t(c.animation)].samplers[size_t(c.sampler)].output);
+  for (size_t a = 0; a < m->accessors.size(); ++a) {
+    const int v = m->accessors[a].bufferView;
+    if (v >= 0 && v < int(rank.size())) (decoded_accessor[a] ? fallback_users : other_users)[size_t(v)]++;
+  }
+  for (const tinygltf::Image& im : m->images)
+    if (im.bufferView >= 0 && im.bufferView < int(rank.size())) other_users[size_t(im.bufferView)]++;
+  for (size_t v = 0; v < rank.size(); ++v)
+    if (rank[v] == 0 && fallback_users[v] > 0 && other_users[v] == 0) rank[v] = 3;
+  std::vector<size_t> order(rank.size());
+  for (size_t v = 0; v < order.size(); ++v) order[v] = v;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return rank[a] != rank[b] ? rank[a] < rank[b] : order_key[a] < order_key[b];
+  });
+  const std::vector<unsigned char> old = m->buffers[0].data;
+  std::vector<unsigned char>& data = m->buffers[0].data;
+  data.clear();
+  int64_t fallback_offset = -1;
+  for (size_t v : order) {
+    tinygltf::BufferView& bv = m->bufferViews[v];
+    while (data.size() % 4) data.push_back(0);
+    if (rank[v] == 3 && fallback_offset < 0) fallback_offset = int64_t(data.size());
+    const size_t from = bv.byteOffset;
+    bv.byteOffset = data.size();
+    data.insert(data.end(), old.begin() + std::ptrdiff_t(from), old.begin() + std::ptrdiff_t(from + bv.byteLength));
+  }
+  while (data.size() % 4) data.push_back(0);
+  return fallback_offset;
+}
+
 Status PackDocument(Document* doc, const PackOptions& options, PackReport* report) {
   std::vector<AnimatedMesh> meshes;
   Status s = ReadAnimatedMeshes(*doc, options.read, &meshes, &report->warnings);
@@ -178,7 +241,15 @@ Status PackDocument(Document* doc, const PackOptions& options, PackReport* repor
     DecodedMesh decoded;
     s = DecodeMeshExtension(*doc, am.mesh, e, -1, false, &decoded);
     if (!s.ok()) return s.Wrap("pack: decoding the new stream failed");
-    ApplyDecoded(&m, am.mesh, e, decoded, !options.required);
+    if (!options.legacy_form) {
+      // Version 2 (spec 3.1): the scaling of section 2 and the stream's features in the JSON.
+      VertexRanges ranges;
+      ComputeVertexRanges(decoded, &ranges);
+      e.form = ChooseDecodedForm(decoded, ranges);
+      e.has_features = true;
+      e.features = StreamFeatures(decoded.info);
+    }
+    ApplyDecoded(&m, am.mesh, e, decoded, e.form, !options.required);
     EraseTargetNames(&m.meshes[am.mesh]);
 
     MeshReport mr;
@@ -206,10 +277,16 @@ Status PackDocument(Document* doc, const PackOptions& options, PackReport* repor
     for (int* p : e.view_refs()) views.push_back(p);
   }
   CompactBuffers(&m, acc, views);
+  std::vector<int> mesh_indices;
+  for (const AnimatedMesh& am : meshes) mesh_indices.push_back(am.mesh);
+  const int64_t fallback_offset = options.legacy_form ? -1 : LayOutForProgressiveLoading(&m, exts, mesh_indices);
   std::vector<std::pair<int, nlohmann::ordered_json>> objects;
   for (size_t mi = 0; mi < meshes.size(); ++mi) objects.push_back({meshes[mi].mesh, ToJson(exts[mi])});
-  report->fixup = [objects](nlohmann::ordered_json* j) {
+  report->fixup = [objects, fallback_offset](nlohmann::ordered_json* j) {
     for (const auto& o : objects) (*j)["meshes"][o.first]["extensions"][kExtensionName] = o.second;
+    // The fallback marker (spec 8.3): loaders with the extension need no byte from here on.
+    if (fallback_offset >= 0 && j->contains("buffers") && !(*j)["buffers"].empty())
+      (*j)["buffers"][0]["extensions"][kExtensionName] = {{"fallbackByteOffset", fallback_offset}};
   };
   return Status::Ok();
 }

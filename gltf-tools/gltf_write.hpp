@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "extension.hpp"
 #include "gltf_read.hpp"
 #include "morphpack/encoder.hpp"
 
@@ -23,6 +24,9 @@ struct PackOptions {
   // vertices take the connectivity coder's order, unless the vertex order must be kept.
   bool keep_vertex_order = false;
   bool progress = true;   // progress on stderr
+  // Writes the earlier decoded form (extension version 1: no decodedForm, streamFeatures or
+  // fallback marker; integer targets), for tests of the readers of such files.
+  bool legacy_form = false;
 };
 
 struct MeshReport {
@@ -38,6 +42,13 @@ struct PackReport {
   std::vector<std::string> warnings;
   JsonFixup fixup;  // writes the extension objects; pass to SaveDocument
 };
+
+// Orders buffer 0 (after CompactBuffers) for progressive loading (spec 8.3): first what the
+// first display needs besides the stream, then each mesh's HEADER, CONNECTIVITY, BASIS,
+// GROUPING and COARSE, then the LEVEL sections, then the fallback data (the views of the
+// decoded form's accessors). Returns the byte offset of the fallback data, -1 if none.
+int64_t LayOutForProgressiveLoading(tinygltf::Model* model, const std::vector<MeshExtension>& exts,
+                                    const std::vector<int>& mesh_indices);
 
 Status PackDocument(Document* doc, const PackOptions& options, PackReport* report);
 

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
 #include <vector>
 #include <algorithm>
@@ -400,6 +401,273 @@ TEST_F(GltfTools, PackEveryModelOfTheSharedData) {
     }
   }
   EXPECT_GE(packed, 1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The decoded form's bounds (spec section 2.1, issue 14): the box an engine derives from
+// accessor min/max by three.js's computeBounds rule (base POSITION box grown per axis by the
+// largest |min|, |max| over the targets) against the box of the positions the file plays.
+
+namespace {
+
+struct GltfFile {
+  json doc;
+  std::vector<std::string> buffers;
+};
+
+GltfFile LoadGltfFile(const std::string& path) {
+  GltfFile g;
+  std::string bytes = ReadText(path);
+  std::string bin;
+  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
+    uint32_t len = 0, blen = 0;
+    std::memcpy(&len, bytes.data() + 12, 4);
+    g.doc = json::parse(bytes.substr(20, len));
+    if (bytes.size() >= 28 + size_t(len)) {
+      std::memcpy(&blen, bytes.data() + 20 + len, 4);
+      bin = bytes.substr(28 + len, blen);
+    }
+  } else {
+    g.doc = json::parse(bytes);
+  }
+  const std::string dir = fs::path(path).parent_path().string();
+  for (const json& b : g.doc.value("buffers", json::array()))
+    g.buffers.push_back(b.contains("uri") ? ReadText(dir + "/" + b["uri"].get<std::string>()) : bin);
+  return g;
+}
+
+// Float accessor data (tightly packed or strided), empty when it has no bufferView.
+std::vector<float> Floats(const GltfFile& g, int index) {
+  const json& a = g.doc["accessors"][size_t(index)];
+  if (!a.contains("bufferView")) return {};
+  const json& bv = g.doc["bufferViews"][a["bufferView"].get<size_t>()];
+  const size_t n = a["type"] == "SCALAR" ? 1 : a["type"] == "VEC3" ? 3 : 0;
+  EXPECT_EQ(a["componentType"], 5126);
+  const size_t stride = bv.value("byteStride", size_t(4 * n));
+  const size_t off = bv.value("byteOffset", size_t(0)) + a.value("byteOffset", size_t(0));
+  const std::string& buf = g.buffers[bv["buffer"].get<size_t>()];
+  std::vector<float> out(a["count"].get<size_t>() * n);
+  for (size_t i = 0; i < a["count"].get<size_t>(); ++i) std::memcpy(&out[i * n], buf.data() + off + i * stride, 4 * n);
+  return out;
+}
+
+struct AxisBounds {
+  double derived_lo[3], derived_hi[3], lo[3], hi[3];
+  double magnitude = 0;
+};
+
+// Per primitive of every mesh with targets and accessor data: the derived box and the box of
+// base + sum w_t target_t at the rest weights and at every keyframe of every weights sampler
+// that drives the mesh (LINEAR interpolation stays within them).
+std::vector<AxisBounds> MeasureBounds(const std::string& path) {
+  GltfFile g = LoadGltfFile(path);
+  std::vector<AxisBounds> out;
+  const json& doc = g.doc;
+  for (size_t mi = 0; mi < doc.value("meshes", json::array()).size(); ++mi) {
+    const json& mesh = doc["meshes"][mi];
+    const size_t nt = mesh["primitives"][0].value("targets", json::array()).size();
+    if (nt == 0) continue;
+    std::vector<std::vector<float>> weights;
+    std::vector<float> rest(nt, 0.0f);
+    if (mesh.contains("weights"))
+      for (size_t t = 0; t < nt; ++t) rest[t] = mesh["weights"][t].get<float>();
+    weights.push_back(rest);
+    for (const json& an : doc.value("animations", json::array()))
+      for (const json& ch : an["channels"]) {
+        if (ch["target"].value("path", "") != "weights") continue;
+        const json& node = doc["nodes"][ch["target"]["node"].get<size_t>()];
+        if (node.value("mesh", -1) != int(mi)) continue;
+        std::vector<float> w = Floats(g, an["samplers"][ch["sampler"].get<size_t>()]["output"].get<int>());
+        for (size_t f = 0; f + nt <= w.size(); f += nt) weights.emplace_back(w.begin() + long(f), w.begin() + long(f + nt));
+      }
+    for (const json& prim : mesh["primitives"]) {
+      AxisBounds b;
+      const json& pa = doc["accessors"][prim["attributes"]["POSITION"].get<size_t>()];
+      std::vector<float> base = Floats(g, prim["attributes"]["POSITION"].get<int>());
+      std::vector<std::vector<float>> targets;
+      double grow[3] = {0, 0, 0};
+      for (const json& t : prim["targets"]) {
+        const json& ta = doc["accessors"][t["POSITION"].get<size_t>()];
+        for (int a = 0; a < 3; ++a)
+          grow[a] = std::max({grow[a], std::fabs(ta["min"][a].get<double>()), std::fabs(ta["max"][a].get<double>())});
+        targets.push_back(Floats(g, t["POSITION"].get<int>()));
+      }
+      for (int a = 0; a < 3; ++a) {
+        b.derived_lo[a] = pa["min"][a].get<double>() - grow[a];
+        b.derived_hi[a] = pa["max"][a].get<double>() + grow[a];
+        b.lo[a] = INFINITY;
+        b.hi[a] = -INFINITY;
+      }
+      EXPECT_FALSE(base.empty()) << path << ": the base POSITION has no data";
+      const size_t n = base.size() / 3;
+      for (const std::vector<float>& w : weights)
+        for (size_t i = 0; i < n; ++i)
+          for (int a = 0; a < 3; ++a) {
+            float p = base[i * 3 + a];  // float32, target after target, as a CPU morph
+            for (size_t t = 0; t < nt; ++t) p += w[t] * targets[t][i * 3 + a];
+            b.lo[a] = std::min(b.lo[a], double(p));
+            b.hi[a] = std::max(b.hi[a], double(p));
+            b.magnitude = std::max(b.magnitude, std::fabs(double(p)));
+          }
+      out.push_back(b);
+    }
+  }
+  return out;
+}
+
+// Contains, and at most twice as large per axis (an axis that does not move at all may be
+// up to four position tolerances of spec section 10 wide).
+void ExpectHonestBounds(const std::string& path, const std::string& what) {
+  std::vector<AxisBounds> bounds = MeasureBounds(path);
+  ASSERT_FALSE(bounds.empty()) << what << ": no primitive with targets";
+  for (size_t p = 0; p < bounds.size(); ++p) {
+    const AxisBounds& b = bounds[p];
+    const double tol = std::ldexp(1.0, -16) * (1.0 + b.magnitude);
+    for (int a = 0; a < 3; ++a) {
+      // The float32 evaluation above may step past the f64 decoded positions by a rounding.
+      EXPECT_LE(b.derived_lo[a], b.lo[a] + 1e-6 * tol) << what << " primitive " << p << " axis " << a;
+      EXPECT_GE(b.derived_hi[a], b.hi[a] - 1e-6 * tol) << what << " primitive " << p << " axis " << a;
+      const double size = b.hi[a] - b.lo[a], derived = b.derived_hi[a] - b.derived_lo[a];
+      EXPECT_LE(derived, std::max(2.0 * size, 4.0 * tol)) << what << " primitive " << p << " axis " << a
+                                                          << ": derived " << derived << ", animated " << size;
+    }
+  }
+}
+
+}  // namespace
+
+TEST_F(GltfTools, DecodedFormBoundsAreHonestOnGeneratedSamples) {
+  for (const char* shape : {"blob", "sheet", "components", "nonmanifold"}) {
+    const std::string s = P(std::string(shape) + ".glb"), fb = P(std::string(shape) + "-fb.glb"),
+                      un = P(std::string(shape) + "-un.glb"), rq = P(std::string(shape) + "-rq.glb");
+    ASSERT_EQ(Tool(std::string("sample --shape ") + shape + " --frames 12 --resolution 6 -o " + Quote(s)).exit_code, 0);
+    // The source itself (one target per frame, weights 0/1) is honest already; the packed
+    // fallback and the unpacked file must stay so.
+    ToolRun r = Tool("pack --quiet --fallback --levels 2 " + Quote(s) + " -o " + Quote(fb));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ExpectHonestBounds(fb, std::string(shape) + " fallback");
+    ExpectValid(fb);
+    ASSERT_EQ(Tool("pack --quiet --required " + Quote(s) + " -o " + Quote(rq)).exit_code, 0);
+    r = Tool("unpack " + Quote(rq) + " -o " + Quote(un));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ExpectHonestBounds(un, std::string(shape) + " unpacked");
+    ExpectValid(un);
+    // The required form has no data, but the same min/max rule (R29: info checks it).
+    EXPECT_EQ(Tool("info " + Quote(rq)).exit_code, 0);
+  }
+}
+
+// Every shared model and sequence (sequences cut to their first 40 frames to keep the test
+// short; spec section 12.7 has the whole sequences), packed with the fallback and unpacked.
+TEST_F(GltfTools, DecodedFormBoundsAreHonestOnTheSharedData) {
+  if (!Exists(kData)) GTEST_SKIP() << "shared data absent: " << kData << " not found";
+  std::vector<std::pair<std::string, std::string>> inputs;  // name, pack input and options
+  for (const char* m : {"AnimatedMorphCube", "AnimatedMorphSphere", "MorphStressTest", "SimpleMorph"})
+    if (!ModelPath(m).empty()) inputs.push_back({m, Quote(ModelPath(m))});
+  if (Exists(kData + "/gltf/MorphStressTest-blender-reexport/MorphStressTest.gltf"))
+    inputs.push_back({"MorphStressTest-blender", Quote(kData + "/gltf/MorphStressTest-blender-reexport/MorphStressTest.gltf")});
+  for (const char* s : {"dance_mesh", "dog_mesh", "handstand_mesh"})
+    if (Exists(kData + "/small-off/" + s)) inputs.push_back({s, Quote(kData + "/small-off/" + s)});
+  for (const char* s : {"chickenCrossing", "horse-gallop", "pcow", "pdance", "samba", "vellum_drape"}) {
+    const std::string archive = kData + "/" + s + ".tar.xz";
+    if (!Exists(archive)) continue;
+    ASSERT_EQ(std::system(("tar -xJf " + Quote(archive) + " -C " + Quote(dir_)).c_str()), 0);
+    inputs.push_back({s, Quote(P(s)) + " --frames 0:40"});
+  }
+  if (inputs.empty()) GTEST_SKIP() << "shared data absent: no model or sequence under " << kData;
+  for (const auto& in : inputs) {
+    const std::string fb = P(in.first + "-fb.glb"), un = P(in.first + "-un.glb");
+    ToolRun r = Tool("pack --quiet --fallback " + in.second + " -o " + Quote(fb));
+    ASSERT_EQ(r.exit_code, 0) << in.first << "\n" << r.err;
+    ExpectHonestBounds(fb, in.first + " fallback");
+    ExpectValid(fb);
+    r = Tool("unpack " + Quote(fb) + " -o " + Quote(un));
+    ASSERT_EQ(r.exit_code, 0) << in.first << "\n" << r.err;
+    ExpectHonestBounds(un, in.first + " unpacked");
+    ExpectValid(un);
+    fs::remove(fb);
+    fs::remove(un);
+  }
+}
+
+// Spec 8.3: sections in stream order after everything else the first display needs, the
+// LEVEL sections after every COARSE, the fallback data last and marked; a loader with the
+// extension needs only the bytes before the marker.
+TEST_F(GltfTools, FallbackDataLastAndMarked) {
+  const std::string s = P("s.glb"), fb = P("fb.gltf"), rq = P("rq.glb");
+  ASSERT_EQ(Tool("sample --frames 10 --resolution 6 -o " + Quote(s)).exit_code, 0);
+  ASSERT_EQ(Tool("pack --quiet --levels 2 " + Quote(s) + " -o " + Quote(fb)).exit_code, 0);
+  json j = GltfJson(fb);
+  ASSERT_TRUE(j["buffers"][0].contains("extensions")) << j["buffers"].dump();
+  const size_t marker = j["buffers"][0]["extensions"]["EXT_morph_pca_compression"]["fallbackByteOffset"];
+  const json& e = j["meshes"][0]["extensions"]["EXT_morph_pca_compression"];
+  const json& views = j["bufferViews"];
+  auto begin = [&](size_t v) { return views[v].value("byteOffset", size_t(0)); };
+  auto end = [&](size_t v) { return begin(v) + views[v]["byteLength"].get<size_t>(); };
+  std::vector<size_t> stream = {e["sections"]["header"], e["sections"]["basis"], e["sections"]["grouping"],
+                                e["sections"]["coarse"]};
+  for (const json& l : e["sections"]["levels"]) stream.push_back(l.get<size_t>());
+  ASSERT_EQ(stream.size(), 6u);
+  for (size_t i = 1; i < stream.size(); ++i) EXPECT_LE(end(stream[i - 1]), begin(stream[i])) << i;
+  EXPECT_LE(end(stream.back()), marker);
+  // Every view that is not a decoded-form accessor's lies before the marker (and before the
+  // HEADER); every decoded-form accessor's at or after it.
+  std::set<size_t> decoded;
+  const json& prim = j["meshes"][0]["primitives"][0];
+  decoded.insert(prim["attributes"]["POSITION"].get<size_t>());
+  for (const json& t : prim["targets"]) decoded.insert(t["POSITION"].get<size_t>());
+  decoded.insert(j["animations"][0]["samplers"][0]["output"].get<size_t>());
+  for (size_t a = 0; a < j["accessors"].size(); ++a) {
+    if (!j["accessors"][a].contains("bufferView")) continue;
+    const size_t v = j["accessors"][a]["bufferView"];
+    if (decoded.count(a)) EXPECT_GE(begin(v), marker) << "accessor " << a;
+    else EXPECT_LE(end(v), begin(stream[0])) << "accessor " << a;
+  }
+  EXPECT_LT(marker, j["buffers"][0]["byteLength"].get<size_t>());
+  // The bytes before the marker decode the whole stream: cut the .bin there, drop the
+  // fallback, and unpack from what is left.
+  GltfFile g = LoadGltfFile(fb);
+  std::string prefix = g.buffers[0].substr(0, marker);
+  json cut = j;
+  cut["buffers"][0]["byteLength"] = marker;
+  cut["buffers"][0]["uri"] = "cut.bin";
+  cut["buffers"][0].erase("extensions");
+  cut["extensionsRequired"] = json::array({"EXT_morph_pca_compression"});
+  for (size_t a : decoded) cut["accessors"][a].erase("bufferView");
+  WriteText(P("cut.bin"), prefix);
+  // Views past the marker would point outside the cut buffer: make them empty.
+  for (size_t v = 0; v < views.size(); ++v)
+    if (end(v) > marker) cut["bufferViews"][v] = {{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 4}};
+  WriteText(P("cut.gltf"), cut.dump());
+  ToolRun r = Tool("unpack " + Quote(P("cut.gltf")) + " -o " + Quote(P("from-prefix.glb")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Tool("unpack " + Quote(fb) + " -o " + Quote(P("from-whole.glb")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ToolRun ev = Tool("eval " + Quote(P("from-whole.glb")) + " " + Quote(P("from-prefix.glb")) + " --json");
+  ASSERT_EQ(ev.exit_code, 0) << ev.err;
+  EXPECT_EQ(json::parse(ev.out)["meshes"][0]["maxError"].get<double>(), 0.0) << ev.out;
+  // The required form has no fallback data and no marker.
+  ASSERT_EQ(Tool("pack --quiet " + Quote(s) + " --required -o " + Quote(rq)).exit_code, 0);
+  EXPECT_FALSE(GltfJson(rq)["buffers"][0].contains("extensions"));
+}
+
+// Files of the earlier form (no decodedForm: integer targets) still unpack and pass info;
+// the unpacked result has the new scaling and honest bounds.
+TEST_F(GltfTools, EarlierFormStillDecodes) {
+  const std::string s = P("s.glb"), old = P("old.glb"), un = P("un.glb"), fresh = P("fresh.glb");
+  ASSERT_EQ(Tool("sample --frames 10 --resolution 6 -o " + Quote(s)).exit_code, 0);
+  ASSERT_EQ(Tool("pack --quiet --legacy-form " + Quote(s) + " -o " + Quote(old)).exit_code, 0);
+  json e = GltfJson(old)["meshes"][0]["extensions"]["EXT_morph_pca_compression"];
+  EXPECT_FALSE(e.contains("decodedForm"));
+  EXPECT_FALSE(e.contains("streamFeatures"));
+  EXPECT_EQ(Tool("info " + Quote(old)).exit_code, 0);
+  ASSERT_EQ(Tool("unpack " + Quote(old) + " -o " + Quote(un)).exit_code, 0);
+  ExpectHonestBounds(un, "unpacked earlier form");
+  ASSERT_EQ(Tool("pack --quiet " + Quote(s) + " -o " + Quote(fresh)).exit_code, 0);
+  ToolRun ev = Tool("eval " + Quote(un) + " " + Quote(fresh) + " --json");
+  ASSERT_EQ(ev.exit_code, 0) << ev.err;
+  // The same stream: the two decoded forms play the same positions up to float32 rounding.
+  EXPECT_LT(json::parse(ev.out)["meshes"][0]["maxError"].get<double>(), 1e-5) << ev.out;
 }
 
 TEST_F(GltfTools, AnimatedMorphSphereKeeps1876VerticesAndWelds482) {
