@@ -603,6 +603,9 @@ def build(c):
             acc["max"][a] /= 1024
     c.add("data", "derived-bounds-too-small", glb_bytes(j, b), "R29", "DERIVED_BOUNDS_INVALID",
           note="meanScale / 1024 and basisExponent - 10, the accessors' min/max and mesh.weights to match")
+    j, b = R(); ext(j)["primitives"][0]["animatedMax"][1] -= 0.01
+    c.add("data", "animated-box-too-small", glb_bytes(j, b), "R29", "DERIVED_BOUNDS_INVALID",
+          note="primitives[0].animatedMax[1] 0.01 below the decoded positions' bound")
 
     # --- stream (R21: Appendix A) ------------------------------------------------------------
     j, b = R(); edit_section(j, b, "coarse", lambda d: d[:-14] + d[-4:], fix_crc=False)

@@ -185,6 +185,8 @@ struct Ext {
   int64_t connectivity = -1;  // sections.connectivity, -1 when absent
   std::vector<int64_t> levels;
   std::vector<int64_t> vertex_maps;  // -1: concatenation map
+  // primitives[i].animatedMin / animatedMax (version 2, optional): 6 values, or empty.
+  std::vector<std::vector<double>> animated_boxes;
   std::vector<Clip> clips;
   bool views_ok = false;  // R4, R5, R6
   bool prims_ok = false;  // R9, R10, R11, R12 and readable indices: the triangle list exists
@@ -565,9 +567,23 @@ void Validator::ParseExtension(int mesh, const J& e, Ext* x) {
       std::string pp = x->ptr + "/primitives/" + Str(int64_t(i));
       const J& po = (*pr)[i];
       int64_t map = -1;
+      std::vector<double> box;
       if (!po.is_object()) fail(pp, "a primitive entry is not an object");
       else if (Get(&po, "vertexMap")) integer(&po, pp, "vertexMap", 0, &map);
+      const J* amin = Get(&po, "animatedMin");
+      const J* amax = Get(&po, "animatedMax");
+      if (amin || amax) {
+        bool good = amin && amax && amin->is_array() && amax->is_array() && amin->size() == 3 && amax->size() == 3;
+        for (size_t a = 0; good && a < 3; ++a)
+          good = (*amin)[a].is_number() && (*amax)[a].is_number() && std::isfinite((*amin)[a].get<double>()) &&
+                 std::isfinite((*amax)[a].get<double>());
+        if (!good) fail(pp, "'animatedMin' and 'animatedMax' must both be arrays of 3 finite numbers");
+        // float32 values (spec 3.3): the JSON number rounded to float32.
+        for (size_t a = 0; good && a < 6; ++a)
+          box.push_back(double(float((a < 3 ? (*amin)[a] : (*amax)[a - 3]).get<double>())));
+      }
       x->vertex_maps.push_back(map);
+      x->animated_boxes.push_back(box);
     }
   const J* cl = Get(&e, "clips");
   if (!cl) fail(x->ptr, "required property 'clips' is missing");
@@ -1462,6 +1478,27 @@ void Validator::CheckStream(Ext* x) {
       IsInt(Get(&(*Get(prim, "targets"))[t], "POSITION"), &acc_index);
       ok = bounds(acc_index, mn, mx);
       for (size_t a = 0; a < 3 && ok; ++a) grow[a] = std::max({grow[a], std::fabs(mn[a]), std::fabs(mx[a])});
+    }
+    // The primitive's animated box in the extension object, when given: it bounds the same
+    // positions, each side within the tolerance of section 10.
+    const std::vector<double>& box = x->animated_boxes[p];
+    if (!box.empty() && !x->maps[p].empty()) {
+      Checked("R29");
+      for (size_t a = 0; a < 3; ++a) {
+        double plo = INFINITY, phi = -INFINITY, magnitude = 0;
+        for (uint32_t v : x->maps[p]) {
+          plo = std::min(plo, vlo[v * 3 + a]);
+          phi = std::max(phi, vhi[v * 3 + a]);
+        }
+        magnitude = std::max(std::fabs(plo), std::fabs(phi));
+        if (!(box[a] <= plo && box[a + 3] >= phi && plo - box[a] <= Tolerance(magnitude) &&
+              box[a + 3] - phi <= Tolerance(magnitude))) {
+          Add("DERIVED_BOUNDS_INVALID", x->ptr + "/primitives/" + Str(int64_t(p)),
+              "animatedMin/animatedMax give " + Num(box[a]) + " .. " + Num(box[a + 3]) + " on axis " +
+                  Str(int64_t(a)) + ", the decoded positions span " + Num(plo) + " .. " + Num(phi));
+          break;
+        }
+      }
     }
     if (!ok) continue;
     Checked("R29");

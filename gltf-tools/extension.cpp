@@ -53,9 +53,19 @@ nlohmann::ordered_json ToJson(const MeshExtension& e) {
   o["sections"]["coarse"] = e.coarse;
   o["sections"]["levels"] = e.levels;
   o["primitives"] = nlohmann::ordered_json::array();
-  for (int m : e.vertex_maps) {
+  for (size_t i = 0; i < e.vertex_maps.size(); ++i) {
+    const int m = e.vertex_maps[i];
     nlohmann::ordered_json p = nlohmann::ordered_json::object();
     if (m >= 0) p["vertexMap"] = m;
+    if (i < e.animated_boxes.size() && e.animated_boxes[i].size() == 6) {
+      nlohmann::ordered_json lo = nlohmann::ordered_json::array(), hi = nlohmann::ordered_json::array();
+      for (int a = 0; a < 3; ++a) {
+        lo.push_back(ShortestFloat(e.animated_boxes[i][size_t(a)]));
+        hi.push_back(ShortestFloat(e.animated_boxes[i][size_t(a) + 3]));
+      }
+      p["animatedMin"] = lo;
+      p["animatedMax"] = hi;
+    }
     o["primitives"].push_back(p);
   }
   o["clips"] = nlohmann::ordered_json::array();

@@ -43,6 +43,9 @@ struct MeshExtension {
   int connectivity = -1;  // optional CONNECTIVITY section (spec 3.2, A.15); -1 if absent
   std::vector<int> levels;
   std::vector<int> vertex_maps;  // per primitive: accessor, or -1 for the identity map
+  // Per primitive (version 2, optional): the box of its decoded positions over all codec
+  // frames, min x y z then max x y z (primitives[i].animatedMin / animatedMax, spec 3.3).
+  std::vector<std::vector<float>> animated_boxes;
   std::vector<ExtClip> clips;
   double step = 0.0;
   double kg_error = -1.0;   // encoder-measured, -1 if absent

@@ -331,6 +331,31 @@ DecodedForm ChooseDecodedForm(const DecodedMesh& d, const VertexRanges& r) {
   return form;
 }
 
+std::vector<std::vector<float>> AnimatedBoxes(const DecodedMesh& d, const VertexRanges& r) {
+  std::vector<std::vector<float>> boxes;
+  for (const std::vector<uint32_t>& map : d.vertex_maps) {
+    if (map.empty()) {
+      boxes.push_back({});
+      continue;
+    }
+    std::vector<float> b(6);
+    for (int a = 0; a < 3; ++a) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (uint32_t v : map) {
+        lo = std::min(lo, r.lo[size_t(v) * 3 + a]);
+        hi = std::max(hi, r.hi[size_t(v) * 3 + a]);
+      }
+      float flo = float(lo), fhi = float(hi);
+      if (double(flo) > lo) flo = std::nextafter(flo, -INFINITY);
+      if (double(fhi) < hi) fhi = std::nextafter(fhi, INFINITY);
+      b[size_t(a)] = flo;
+      b[size_t(a) + 3] = fhi;
+    }
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
 std::vector<double> RestWeights(const DecodedMesh& d, const DecodedForm& form) {
   const uint32_t K = d.info.basis_count;
   std::vector<double> w(3 * size_t(K) + 3, 0.0);

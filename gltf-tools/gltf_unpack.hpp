@@ -52,6 +52,10 @@ void ComputeVertexRanges(const DecodedMesh& d, VertexRanges* out);
 // from min/max (three.js computeBounds) contains every decoded frame.
 DecodedForm ChooseDecodedForm(const DecodedMesh& d, const VertexRanges& ranges);
 
+// Per primitive, the box of its decoded positions over all codec frames, rounded outward to
+// float32 (min x y z, max x y z): primitives[i].animatedMin / animatedMax (spec 3.3).
+std::vector<std::vector<float>> AnimatedBoxes(const DecodedMesh& d, const VertexRanges& ranges);
+
 // The weights of codec frame 0 (mesh.weights of the decoded form): 3K zeros, then -c_a/D_a.
 std::vector<double> RestWeights(const DecodedMesh& d, const DecodedForm& form);
 

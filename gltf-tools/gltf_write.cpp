@@ -246,6 +246,7 @@ Status PackDocument(Document* doc, const PackOptions& options, PackReport* repor
       VertexRanges ranges;
       ComputeVertexRanges(decoded, &ranges);
       e.form = ChooseDecodedForm(decoded, ranges);
+      e.animated_boxes = AnimatedBoxes(decoded, ranges);
       e.has_features = true;
       e.features = StreamFeatures(decoded.info);
     }

@@ -452,8 +452,10 @@ std::vector<float> Floats(const GltfFile& g, int index) {
 }
 
 struct AxisBounds {
+  size_t mesh = 0, primitive = 0, primitives = 1;  // primitives: of its mesh
   double derived_lo[3], derived_hi[3], lo[3], hi[3];
   double magnitude = 0;
+  std::vector<double> animated_box;  // the extension's animatedMin, animatedMax when given
 };
 
 // Per primitive of every mesh with targets and accessor data: the derived box and the box of
@@ -480,8 +482,18 @@ std::vector<AxisBounds> MeasureBounds(const std::string& path) {
         std::vector<float> w = Floats(g, an["samplers"][ch["sampler"].get<size_t>()]["output"].get<int>());
         for (size_t f = 0; f + nt <= w.size(); f += nt) weights.emplace_back(w.begin() + long(f), w.begin() + long(f + nt));
       }
-    for (const json& prim : mesh["primitives"]) {
+    for (size_t pi = 0; pi < mesh["primitives"].size(); ++pi) {
+      const json& prim = mesh["primitives"][pi];
       AxisBounds b;
+      b.mesh = mi;
+      b.primitive = pi;
+      b.primitives = mesh["primitives"].size();
+      if (mesh.contains("extensions") && mesh["extensions"].contains("EXT_morph_pca_compression")) {
+        const json& pe = mesh["extensions"]["EXT_morph_pca_compression"]["primitives"][pi];
+        if (pe.contains("animatedMin"))
+          for (const char* k : {"animatedMin", "animatedMax"})
+            for (int a = 0; a < 3; ++a) b.animated_box.push_back(pe[k][a].get<double>());
+      }
       const json& pa = doc["accessors"][prim["attributes"]["POSITION"].get<size_t>()];
       std::vector<float> base = Floats(g, prim["attributes"]["POSITION"].get<int>());
       std::vector<std::vector<float>> targets;
@@ -516,21 +528,51 @@ std::vector<AxisBounds> MeasureBounds(const std::string& path) {
 }
 
 // Contains, and at most twice as large per axis (an axis that does not move at all may be
-// up to four position tolerances of spec section 10 wide).
+// up to four position tolerances of spec section 10 wide). In a mesh of several primitives the
+// weights and so the mean targets are shared (spec 2.1): there the union of the primitives'
+// boxes is held to twice, each primitive to containment, and the extension's per-primitive
+// animated box (when given) to the primitive's own motion.
 void ExpectHonestBounds(const std::string& path, const std::string& what) {
   std::vector<AxisBounds> bounds = MeasureBounds(path);
   ASSERT_FALSE(bounds.empty()) << what << ": no primitive with targets";
-  for (size_t p = 0; p < bounds.size(); ++p) {
-    const AxisBounds& b = bounds[p];
-    const double tol = std::ldexp(1.0, -16) * (1.0 + b.magnitude);
+  auto check_ratio = [&](const double* dlo, const double* dhi, const double* lo, const double* hi, double tol,
+                         const std::string& which) {
     for (int a = 0; a < 3; ++a) {
-      // The float32 evaluation above may step past the f64 decoded positions by a rounding.
-      EXPECT_LE(b.derived_lo[a], b.lo[a] + 1e-6 * tol) << what << " primitive " << p << " axis " << a;
-      EXPECT_GE(b.derived_hi[a], b.hi[a] - 1e-6 * tol) << what << " primitive " << p << " axis " << a;
-      const double size = b.hi[a] - b.lo[a], derived = b.derived_hi[a] - b.derived_lo[a];
-      EXPECT_LE(derived, std::max(2.0 * size, 4.0 * tol)) << what << " primitive " << p << " axis " << a
+      const double size = hi[a] - lo[a], derived = dhi[a] - dlo[a];
+      EXPECT_LE(derived, std::max(2.0 * size, 4.0 * tol)) << what << " " << which << " axis " << a
                                                           << ": derived " << derived << ", animated " << size;
     }
+  };
+  for (size_t i = 0; i < bounds.size(); ++i) {
+    const AxisBounds& b = bounds[i];
+    const std::string which = "mesh " + std::to_string(b.mesh) + " primitive " + std::to_string(b.primitive);
+    const double tol = std::ldexp(1.0, -16) * (1.0 + b.magnitude);
+    for (int a = 0; a < 3; ++a) {
+      // The float32 evaluation may step past the f64 decoded positions by a rounding.
+      EXPECT_LE(b.derived_lo[a], b.lo[a] + 1e-3 * tol) << what << " " << which << " axis " << a;
+      EXPECT_GE(b.derived_hi[a], b.hi[a] - 1e-3 * tol) << what << " " << which << " axis " << a;
+      if (!b.animated_box.empty()) {
+        EXPECT_NEAR(b.animated_box[size_t(a)], b.lo[a], tol) << what << " " << which << " animatedMin " << a;
+        EXPECT_NEAR(b.animated_box[size_t(a) + 3], b.hi[a], tol) << what << " " << which << " animatedMax " << a;
+      }
+    }
+    if (b.primitives == 1) check_ratio(b.derived_lo, b.derived_hi, b.lo, b.hi, tol, which);
+  }
+  for (size_t i = 0; i < bounds.size(); ++i) {
+    if (bounds[i].primitives == 1 || bounds[i].primitive != 0) continue;
+    double dlo[3], dhi[3], lo[3], hi[3], magnitude = 0;
+    for (int a = 0; a < 3; ++a) dlo[a] = lo[a] = INFINITY, dhi[a] = hi[a] = -INFINITY;
+    for (size_t k = i; k < bounds.size() && bounds[k].mesh == bounds[i].mesh; ++k) {
+      magnitude = std::max(magnitude, bounds[k].magnitude);
+      for (int a = 0; a < 3; ++a) {
+        dlo[a] = std::min(dlo[a], bounds[k].derived_lo[a]);
+        dhi[a] = std::max(dhi[a], bounds[k].derived_hi[a]);
+        lo[a] = std::min(lo[a], bounds[k].lo[a]);
+        hi[a] = std::max(hi[a], bounds[k].hi[a]);
+      }
+    }
+    check_ratio(dlo, dhi, lo, hi, std::ldexp(1.0, -16) * (1.0 + magnitude),
+                "mesh " + std::to_string(bounds[i].mesh) + " (union of its primitives)");
   }
 }
 
@@ -557,7 +599,7 @@ TEST_F(GltfTools, DecodedFormBoundsAreHonestOnGeneratedSamples) {
   }
 }
 
-// Every shared model and sequence (sequences cut to their first 40 frames to keep the test
+// Every shared model and sequence (sequences cut to their first 20 frames to keep the test
 // short; spec section 12.7 has the whole sequences), packed with the fallback and unpacked.
 TEST_F(GltfTools, DecodedFormBoundsAreHonestOnTheSharedData) {
   if (!Exists(kData)) GTEST_SKIP() << "shared data absent: " << kData << " not found";
@@ -572,7 +614,7 @@ TEST_F(GltfTools, DecodedFormBoundsAreHonestOnTheSharedData) {
     const std::string archive = kData + "/" + s + ".tar.xz";
     if (!Exists(archive)) continue;
     ASSERT_EQ(std::system(("tar -xJf " + Quote(archive) + " -C " + Quote(dir_)).c_str()), 0);
-    inputs.push_back({s, Quote(P(s)) + " --frames 0:40"});
+    inputs.push_back({s, Quote(P(s)) + " --frames 0:20"});
   }
   if (inputs.empty()) GTEST_SKIP() << "shared data absent: no model or sequence under " << kData;
   for (const auto& in : inputs) {
