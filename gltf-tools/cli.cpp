@@ -299,7 +299,7 @@ int CmdPack(int argc, char** argv) {
                   {"--max-error", true}, {"--basis", true}, {"--step", true}, {"--levels", true},
                   {"--required", false}, {"--fallback", false}, {"--keep-vertex-order", false},
                   {"--fast-decode", false}, {"--json", false},
-                  {"--quiet", false}, {"--jobs", true}, {"--help", false}},
+                  {"--quiet", false}, {"--jobs", true}, {"--help", false}, {"--legacy-form", false}},
                  &a, &err))
     return Usage("pack", err);
   if (a.has("--help")) {
@@ -334,6 +334,8 @@ int CmdPack(int argc, char** argv) {
   // still accepted and says the same.
   if (a.has("--required") && a.has("--fallback")) return Usage("pack", "--required and --fallback exclude each other");
   po.required = !a.has("--fallback");
+  // Not in the help: the earlier decoded form (extension version 1), for tests of its readers.
+  po.legacy_form = a.has("--legacy-form");
   po.keep_vertex_order = a.has("--keep-vertex-order");
   po.encoder.static_tables = a.has("--fast-decode");
   po.progress = !a.has("--quiet");
