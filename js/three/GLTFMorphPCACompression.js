@@ -294,6 +294,7 @@ function evaluateFrame0( mean, basis, q, V, K, F, s ) {
 // the box is widened by.
 const BOUND_HEAD = 4;
 const BOUND_MID = 16;
+const BOUND_BLOCK = 8;
 
 function boundsSetUp( mean, basis, q, K, F, s, verts ) {
 
@@ -323,6 +324,40 @@ function boundsSetUp( mean, basis, q, K, F, s, verts ) {
 
 	}
 
+	// Per block of BOUND_BLOCK frames and axis: the centre and half-range of the head terms over
+	// the block's frames, the range of the mean and the largest tail norm (a bound of the whole
+	// block, checked before its frames).
+	const NB = Math.ceil( F / BOUND_BLOCK );
+	const Bc = new Float64Array( 3 * NB * BOUND_HEAD ), Br = new Float64Array( 3 * NB * BOUND_HEAD );
+	const Mhi = new Float64Array( 3 * NB ), Mlo = new Float64Array( 3 * NB ), Tmax = new Float64Array( 3 * NB );
+	for ( let bl = 0; bl < NB; bl ++ ) for ( let a = 0; a < 3; a ++ ) {
+
+		const u = 3 * bl + a;
+		const g0 = bl * BOUND_BLOCK, g1 = Math.min( F, g0 + BOUND_BLOCK );
+		Mhi[ u ] = - Infinity; Mlo[ u ] = Infinity;
+		for ( let g = g0; g < g1; g ++ ) {
+
+			const j = 3 * g + a;
+			Mhi[ u ] = Math.max( Mhi[ u ], M[ j ] ); Mlo[ u ] = Math.min( Mlo[ u ], M[ j ] ); Tmax[ u ] = Math.max( Tmax[ u ], TBh[ j ] );
+
+		}
+
+		for ( let k = 0; k < BOUND_HEAD; k ++ ) {
+
+			let lo = Infinity, hi = - Infinity;
+			for ( let g = g0; g < g1; g ++ ) {
+
+				const b = Bh[ BOUND_HEAD * ( 3 * g + a ) + k ];
+				lo = Math.min( lo, b ); hi = Math.max( hi, b );
+
+			}
+
+			Bc[ BOUND_HEAD * u + k ] = 0.5 * ( lo + hi ); Br[ BOUND_HEAD * u + k ] = 0.5 * ( hi - lo );
+
+		}
+
+	}
+
 	const n = verts.length;
 	const TQh = new Float64Array( n ), TQm = new Float64Array( n );
 	let qmax = 0;
@@ -342,7 +377,7 @@ function boundsSetUp( mean, basis, q, K, F, s, verts ) {
 
 	}
 
-	return { K, J, H, NM, NT, MID, M, Bh, Bm, Bt, TBh, TBm, TQh, TQm, q, verts,
+	return { K, F, NB, Bc, Br, Mhi, Mlo, Tmax, J, H, NM, NT, MID, M, Bh, Bm, Bt, TBh, TBm, TQh, TQm, q, verts,
 		// Rounding of the f64 sums: a pair is skipped only when its bound is below by more.
 		slack: 1e-9 * ( 1 + mmax + qmax * bmax ),
 		hi: new Float64Array( 3 ).fill( - Infinity ), lo: new Float64Array( 3 ).fill( Infinity ),
@@ -353,33 +388,43 @@ function boundsSetUp( mean, basis, q, K, F, s, verts ) {
 
 function boundsOfVertex( c, i ) {
 
-	const { K, J, H, MID, NM, NT, M, Bh, Bm, Bt, TBh, TBm, q, pHi, pLo, hi, lo, slack } = c;
+	const { K, F, NB, Bc, Br, Mhi, Mlo, Tmax, H, MID, NM, NT, M, Bh, Bm, Bt, TBh, TBm, q, pHi, pLo, hi, lo, slack } = c;
 	const o = c.verts[ i ] * K;
 	const tq = c.TQh[ i ], tm = c.TQm[ i ];
-	const q0 = q[ o ], q1 = H > 1 ? q[ o + 1 ] : 0, q2 = H > 2 ? q[ o + 2 ] : 0, q3 = H > 3 ? q[ o + 3 ] : 0;
-	for ( let j = 0; j < J; j ++ ) {
+	const q0 = H > 0 ? q[ o ] : 0, q1 = H > 1 ? q[ o + 1 ] : 0, q2 = H > 2 ? q[ o + 2 ] : 0, q3 = H > 3 ? q[ o + 3 ] : 0;
+	const a0 = Math.abs( q0 ), a1 = Math.abs( q1 ), a2 = Math.abs( q2 ), a3 = Math.abs( q3 );
+	for ( let u = 0; u < 3 * NB; u ++ ) {
 
-		const a = j % 3, e = BOUND_HEAD * j;
-		const h = M[ j ] + q0 * Bh[ e ] + q1 * Bh[ e + 1 ] + q2 * Bh[ e + 2 ] + q3 * Bh[ e + 3 ];
-		const r = tq * TBh[ j ];
-		let ph = pHi[ a ], pl = pLo[ a ];
-		if ( h - r > ph ) pHi[ a ] = ph = h - r;
-		if ( h + r < pl ) pLo[ a ] = pl = h + r;
-		let up = h + r + slack >= ph, dn = h - r - slack <= pl;
-		if ( ! up && ! dn ) continue;
-		let sum = h;
-		for ( let k = 0, m = NM * j, p = o + H; k < NM; k ++ ) sum += q[ p + k ] * Bm[ m + k ];
-		const rr = tm * TBm[ j ];
-		if ( sum - rr > ph ) pHi[ a ] = ph = sum - rr;
-		if ( sum + rr < pl ) pLo[ a ] = pl = sum + rr;
-		up = up && sum + rr + slack >= ph;
-		dn = dn && sum - rr - slack <= pl;
-		if ( ! up && ! dn ) continue;
-		for ( let k = 0, m = NT * j, p = o + MID; k < NT; k ++ ) sum += q[ p + k ] * Bt[ m + k ];
-		if ( sum > hi[ a ] ) hi[ a ] = sum;
-		if ( sum < lo[ a ] ) lo[ a ] = sum;
-		if ( sum > pHi[ a ] ) pHi[ a ] = sum;
-		if ( sum < pLo[ a ] ) pLo[ a ] = sum;
+		const a = u % 3, bl = ( u - a ) / 3, w = BOUND_HEAD * u;
+		const centre = q0 * Bc[ w ] + q1 * Bc[ w + 1 ] + q2 * Bc[ w + 2 ] + q3 * Bc[ w + 3 ];
+		const spread = a0 * Br[ w ] + a1 * Br[ w + 1 ] + a2 * Br[ w + 2 ] + a3 * Br[ w + 3 ] + tq * Tmax[ u ] + slack;
+		if ( Mhi[ u ] + centre + spread < pHi[ a ] && Mlo[ u ] + centre - spread > pLo[ a ] ) continue;
+		const g1 = Math.min( F, ( bl + 1 ) * BOUND_BLOCK );
+		for ( let g = bl * BOUND_BLOCK; g < g1; g ++ ) {
+
+			const j = 3 * g + a, e = BOUND_HEAD * j;
+			const h = M[ j ] + q0 * Bh[ e ] + q1 * Bh[ e + 1 ] + q2 * Bh[ e + 2 ] + q3 * Bh[ e + 3 ];
+			const r = tq * TBh[ j ];
+			let ph = pHi[ a ], pl = pLo[ a ];
+			if ( h - r > ph ) pHi[ a ] = ph = h - r;
+			if ( h + r < pl ) pLo[ a ] = pl = h + r;
+			let up = h + r + slack >= ph, dn = h - r - slack <= pl;
+			if ( ! up && ! dn ) continue;
+			let sum = h;
+			for ( let k = 0, m = NM * j, p = o + H; k < NM; k ++ ) sum += q[ p + k ] * Bm[ m + k ];
+			const rr = tm * TBm[ j ];
+			if ( sum - rr > ph ) pHi[ a ] = ph = sum - rr;
+			if ( sum + rr < pl ) pLo[ a ] = pl = sum + rr;
+			up = up && sum + rr + slack >= ph;
+			dn = dn && sum - rr - slack <= pl;
+			if ( ! up && ! dn ) continue;
+			for ( let k = 0, m = NT * j, p = o + MID; k < NT; k ++ ) sum += q[ p + k ] * Bt[ m + k ];
+			if ( sum > hi[ a ] ) hi[ a ] = sum;
+			if ( sum < lo[ a ] ) lo[ a ] = sum;
+			if ( sum > pHi[ a ] ) pHi[ a ] = sum;
+			if ( sum < pLo[ a ] ) pLo[ a ] = sum;
+
+		}
 
 	}
 
