@@ -1295,14 +1295,10 @@ vec3 mpOffset() {
 
 				const arr = targets[ t ].array;
 				const k = Math.floor( t / 3 ), axis = t % 3;
-				for ( let i = 0; i < N; i ++ ) {
-
-					const v = k < K ? q[ map[ i ] * K + k ] : 1;
-					arr[ 3 * i ] = axis === 0 ? v : 0;
-					arr[ 3 * i + 1 ] = axis === 1 ? v : 0;
-					arr[ 3 * i + 2 ] = axis === 2 ? v : 0;
-
-				}
+				// The other two axes stay 0 after the first fill (refinements change q only).
+				if ( ! ps.filledOnce ) arr.fill( 0 );
+				if ( k < K ) for ( let i = 0; i < N; i ++ ) arr[ 3 * i + axis ] = q[ map[ i ] * K + k ];
+				else for ( let i = 0; i < N; i ++ ) arr[ 3 * i + axis ] = 1;
 
 				targets[ t ].needsUpdate = true;
 
