@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import { readFileSync } from 'node:fs';
 import { AnimationMixer, Vector3 } from 'three';
 import { MorphpackDecoder } from 'morphpack';
-import { GLTFMorphPCACompression, RULE_CODES, transportNormals } from 'morphpack/three';
+import { GLTFMorphPCACompression, RULE_CODES, transportNormals, frameBox } from 'morphpack/three';
 import { arrayBufferOf, cached, checkBounds, comparePlayback, haveCli, load, meshesOf, positionsAt, clipTimes } from './fixtures-three/support.js';
 
 const skip = haveCli ? false : 'needs the native morphpack CLI (build/gltf-tools/morphpack)';
@@ -237,5 +237,44 @@ test( 'Node without WebGL: decoder and plugin import, parse gives geometry and a
 	const { gltf } = await load( arrayBufferOf( f.required ) );
 	t.assert.ok( gltf.animations.length >= 1 );
 	t.assert.ok( meshesOf( gltf.scene )[ 0 ].geometry.index.count > 0 );
+
+} );
+
+test( 'frameBox equals the box of every vertex at every frame (random decoded forms)', ( t ) => {
+
+	// A small deterministic generator (no dependence on Math.random).
+	let seed = 12345;
+	const rand = () => ( seed = ( seed * 1103515245 + 12345 ) >>> 0 ) / 2 ** 32;
+	for ( const [ V, K, F ] of [ [ 1, 1, 1 ], [ 7, 1, 5 ], [ 40, 3, 9 ], [ 60, 5, 17 ], [ 200, 20, 33 ], [ 300, 40, 70 ] ] ) {
+
+		const mean = Float32Array.from( { length: 3 * F }, ( _, i ) => 10 * Math.sin( i ) );
+		// Energy falling with k, as in a PCA basis; q integers of falling size.
+		const basis = Float32Array.from( { length: K * 3 * F }, ( _, i ) => ( rand() - 0.5 ) / ( 1 + Math.floor( i / ( 3 * F ) ) ) );
+		const q = Float32Array.from( { length: V * K }, ( _, i ) => Math.round( ( rand() - 0.5 ) * 4000 / ( 1 + ( i % K ) ) ) );
+		const s = 0.003;
+		// Every vertex, and every other vertex.
+		for ( const verts of [ Uint32Array.from( { length: V }, ( _, i ) => i ), Uint32Array.from( { length: Math.ceil( V / 2 ) }, ( _, i ) => 2 * i ) ] ) {
+
+			const lo = [ Infinity, Infinity, Infinity ], hi = [ - Infinity, - Infinity, - Infinity ];
+			for ( const v of verts ) for ( let g = 0; g < F; g ++ ) for ( let a = 0; a < 3; a ++ ) {
+
+				let p = mean[ a * F + g ];
+				for ( let k = 0; k < K; k ++ ) p += q[ v * K + k ] * s * basis[ k * 3 * F + a * F + g ];
+				lo[ a ] = Math.min( lo[ a ], p ); hi[ a ] = Math.max( hi[ a ], p );
+
+			}
+
+			const box = frameBox( mean, basis, q, K, F, s, verts );
+			for ( let a = 0; a < 3; a ++ ) {
+
+				const eps = 1e-9 * ( 1 + Math.abs( lo[ a ] ) + Math.abs( hi[ a ] ) );
+				t.assert.ok( Math.abs( box.min[ a ] - lo[ a ] ) <= eps, `V ${V} K ${K} F ${F} (${verts.length} vertices): min[${a}] ${box.min[ a ]}, every frame ${lo[ a ]}` );
+				t.assert.ok( Math.abs( box.max[ a ] - hi[ a ] ) <= eps, `V ${V} K ${K} F ${F} (${verts.length} vertices): max[${a}] ${box.max[ a ]}, every frame ${hi[ a ]}` );
+
+			}
+
+		}
+
+	}
 
 } );

@@ -163,4 +163,11 @@ export declare function transportNormals( rest: Float32Array, map: Uint32Array, 
 /** The clip weights of spec section 2. */
 export declare function clipWeights( mean: Float32Array, basis: Float32Array, K: number, F: number, step: number, first: number, count: number ): Float32Array;
 
+/**
+ * The box of codec vertices `vertices` over every frame of the decoded form (mean, basis, q as
+ * the decoder gives them, vertex-major q), exact up to f64 rounding, without evaluating every
+ * vertex at every frame (pruned by Cauchy-Schwarz bounds of the later basis terms).
+ */
+export declare function frameBox( mean: Float32Array, basis: Float32Array, q: Float32Array | Int32Array, K: number, F: number, step: number, vertices: Uint32Array ): { min: [ number, number, number ]; max: [ number, number, number ] };
+
 export default GLTFMorphPCACompression;
