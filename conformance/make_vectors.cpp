@@ -465,24 +465,8 @@ std::vector<uint8_t> OneTokenTables(uint32_t contexts, uint32_t token) {
   return b.bytes;
 }
 
-// The enumerator name of an mpk_result (morphpack.h, spec A.11).
-const char* ResultName(int r) {
-  switch (r) {
-    case MPK_OK: return "MPK_OK";
-    case MPK_ERROR_ARGUMENT: return "MPK_ERROR_ARGUMENT";
-    case MPK_ERROR_TRUNCATED: return "MPK_ERROR_TRUNCATED";
-    case MPK_ERROR_MAGIC: return "MPK_ERROR_MAGIC";
-    case MPK_ERROR_VERSION: return "MPK_ERROR_VERSION";
-    case MPK_ERROR_CHECKSUM: return "MPK_ERROR_CHECKSUM";
-    case MPK_ERROR_CORRUPT: return "MPK_ERROR_CORRUPT";
-    case MPK_ERROR_TOPOLOGY: return "MPK_ERROR_TOPOLOGY";
-    case MPK_ERROR_LIMIT: return "MPK_ERROR_LIMIT";
-    case MPK_ERROR_TRAILING: return "MPK_ERROR_TRAILING";
-    case MPK_ERROR_ORDER: return "MPK_ERROR_ORDER";
-    case MPK_ERROR_MEMORY: return "MPK_ERROR_MEMORY";
-  }
-  return "?";
-}
+// The enumerator name of an mpk_result (morphpack.h).
+const char* ResultName(int r) { return mpk_result_name(static_cast<mpk_result>(r)); }
 
 struct Invalid {
   std::string name, rule, what, base;

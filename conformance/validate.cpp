@@ -142,23 +142,7 @@ bool Base64Decode(const std::string& s, size_t begin, std::vector<uint8_t>* out)
   return true;
 }
 
-const char* ResultName(mpk_result r) {
-  switch (r) {
-    case MPK_OK: return "MPK_OK";
-    case MPK_ERROR_ARGUMENT: return "MPK_ERROR_ARGUMENT";
-    case MPK_ERROR_TRUNCATED: return "MPK_ERROR_TRUNCATED";
-    case MPK_ERROR_MAGIC: return "MPK_ERROR_MAGIC";
-    case MPK_ERROR_VERSION: return "MPK_ERROR_VERSION";
-    case MPK_ERROR_CHECKSUM: return "MPK_ERROR_CHECKSUM";
-    case MPK_ERROR_CORRUPT: return "MPK_ERROR_CORRUPT";
-    case MPK_ERROR_TOPOLOGY: return "MPK_ERROR_TOPOLOGY";
-    case MPK_ERROR_LIMIT: return "MPK_ERROR_LIMIT";
-    case MPK_ERROR_TRAILING: return "MPK_ERROR_TRAILING";
-    case MPK_ERROR_ORDER: return "MPK_ERROR_ORDER";
-    case MPK_ERROR_MEMORY: return "MPK_ERROR_MEMORY";
-  }
-  return "MPK_ERROR_UNKNOWN";
-}
+const char* ResultName(mpk_result r) { return mpk_result_name(r); }
 
 // ---- The validation of one document --------------------------------------------------------
 

@@ -322,3 +322,18 @@ TEST(DecoderRobustness, NoBasisVectorsAndACurvatureCorrectionDecode) {
     }
   }
 }
+
+TEST(DecoderApi, EveryResultHasItsEnumeratorNameAndADescription) {
+  const std::pair<mpk_result, const char*> all[] = {
+      {MPK_OK, "MPK_OK"}, {MPK_ERROR_ARGUMENT, "MPK_ERROR_ARGUMENT"}, {MPK_ERROR_TRUNCATED, "MPK_ERROR_TRUNCATED"},
+      {MPK_ERROR_MAGIC, "MPK_ERROR_MAGIC"}, {MPK_ERROR_VERSION, "MPK_ERROR_VERSION"},
+      {MPK_ERROR_CHECKSUM, "MPK_ERROR_CHECKSUM"}, {MPK_ERROR_CORRUPT, "MPK_ERROR_CORRUPT"},
+      {MPK_ERROR_TOPOLOGY, "MPK_ERROR_TOPOLOGY"}, {MPK_ERROR_LIMIT, "MPK_ERROR_LIMIT"},
+      {MPK_ERROR_TRAILING, "MPK_ERROR_TRAILING"}, {MPK_ERROR_ORDER, "MPK_ERROR_ORDER"},
+      {MPK_ERROR_MEMORY, "MPK_ERROR_MEMORY"}};
+  for (const auto& [code, name] : all) {
+    EXPECT_STREQ(mpk_result_name(code), name);
+    EXPECT_STRNE(mpk_result_string(code), "unknown result code") << name;
+  }
+  EXPECT_STREQ(mpk_result_name(static_cast<mpk_result>(-77)), "MPK_ERROR_UNKNOWN");
+}

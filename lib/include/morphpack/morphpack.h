@@ -44,6 +44,9 @@ typedef enum mpk_result {
 
 /* A static English description of a result code. */
 const char* mpk_result_string(mpk_result result);
+/* The enumerator's name ("MPK_ERROR_CORRUPT"), for messages and reports; "MPK_ERROR_UNKNOWN"
+ * for a value that is none of them. */
+const char* mpk_result_name(mpk_result result);
 
 typedef struct mpk_info {
   uint32_t version_major;

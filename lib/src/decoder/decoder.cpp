@@ -354,6 +354,24 @@ const char* mpk_result_string(mpk_result r) {
   return "unknown result code";
 }
 
+const char* mpk_result_name(mpk_result r) {
+  switch (r) {
+    case MPK_OK: return "MPK_OK";
+    case MPK_ERROR_ARGUMENT: return "MPK_ERROR_ARGUMENT";
+    case MPK_ERROR_TRUNCATED: return "MPK_ERROR_TRUNCATED";
+    case MPK_ERROR_MAGIC: return "MPK_ERROR_MAGIC";
+    case MPK_ERROR_VERSION: return "MPK_ERROR_VERSION";
+    case MPK_ERROR_CHECKSUM: return "MPK_ERROR_CHECKSUM";
+    case MPK_ERROR_CORRUPT: return "MPK_ERROR_CORRUPT";
+    case MPK_ERROR_TOPOLOGY: return "MPK_ERROR_TOPOLOGY";
+    case MPK_ERROR_LIMIT: return "MPK_ERROR_LIMIT";
+    case MPK_ERROR_TRAILING: return "MPK_ERROR_TRAILING";
+    case MPK_ERROR_ORDER: return "MPK_ERROR_ORDER";
+    case MPK_ERROR_MEMORY: return "MPK_ERROR_MEMORY";
+  }
+  return "MPK_ERROR_UNKNOWN";
+}
+
 mpk_result mpk_read_header(const void* header, size_t size, mpk_info* info) {
   if (header == nullptr || info == nullptr) return MPK_ERROR_ARGUMENT;
   StreamHeader h;
