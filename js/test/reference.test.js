@@ -1,7 +1,8 @@
 // Tests of the reference decoder (js/reference/morphpack_reference.js) against the spec's own
 // examples, every decoder vector in conformance/vectors and every stream of the conformance
 // corpus. Run from the repository root: node --test js/test/reference.test.js
-// Data-driven: every *.json in conformance/vectors and every case of conformance/corpus.json is
+// Data-driven: every *.json in conformance/vectors, every entry of
+// conformance/vectors/manifests/invalid.json and every case of conformance/corpus.json is
 // picked up. Needs nothing outside the repository.
 
 import { test } from 'node:test';
@@ -12,7 +13,7 @@ import { fileURLToPath } from 'node:url';
 import {
   MorphpackError, crc32, readHeader, createDecoder, parseContainer, decodeContainer, internals,
 } from '../reference/morphpack_reference.js';
-import { parseGltf, decodeGltfStreams, decodedFormMismatches } from '../reference/gltf.js';
+import { parseGltf, decodeGltfStreams, meshViolations, bufferViolations } from '../reference/gltf.js';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const VECTORS = join(ROOT, 'conformance', 'vectors');
@@ -259,8 +260,9 @@ for (const file of vectorFiles) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The corpus: every valid file decodes and matches its decoded-form data; every STREAM_INVALID
-// case is rejected.
+// The corpus: every valid file decodes, matches its decoded form and passes R20, R22, R23 and
+// R26 to R29; every case of those rules is found broken by its check; every STREAM_INVALID case
+// is rejected.
 
 function loadGltf(path) {
   return parseGltf(new Uint8Array(readFileSync(path)), (uri) => new Uint8Array(readFileSync(join(dirname(path), uri))));
@@ -272,23 +274,38 @@ test('conformance/corpus.json lists cases', () => {
   assert.ok(corpus.length > 0);
 });
 
+// The rules gltf.js checks on a decoded file (spec/README.md section 6).
+const CHECKED = new Set(['R20', 'R22', 'R23', 'R26', 'R27', 'R28', 'R29']);
+const ruleOfCode = new Map(corpus.filter((c) => c.code && c.rule).map((c) => [c.code, c.rule]));
+
+function violations(g) {
+  let v = bufferViolations(g);
+  const meshes = decodeGltfStreams(g);
+  for (const m of meshes) v = v.concat(meshViolations(g, m));
+  return { meshes, v };
+}
+
 for (const c of corpus) {
   if (c.valid) {
-    test(`corpus ${c.file}: decodes, decoded form matches`, () => {
+    test(`corpus ${c.file}: decodes, decoded form matches, R20 R22 R23 R26-R29 hold`, () => {
       const g = loadGltf(join(CONFORMANCE, c.file));
-      const meshes = decodeGltfStreams(g);
+      const { meshes, v } = violations(g);
       assert.ok(meshes.length > 0, 'no compressed mesh');
       for (const m of meshes) {
         assert.ok(m.decoder.complete);
         assert.equal(m.progressive.length, m.decoder.header.levelCount + 1);
-        assert.deepEqual(decodedFormMismatches(g, m), []);
       }
+      assert.deepEqual(v, []);
     });
-  } else if (c.code === 'MIN_MAX_MISMATCH' || c.code === 'FALLBACK_MISMATCH') {
-    test(`corpus ${c.file}: the stream decodes, the decoded form differs (${c.rule})`, () => {
+  } else if (CHECKED.has(c.rule)) {
+    test(`corpus ${c.file}: the stream decodes, ${c.rule} ${c.code} found`, () => {
       const g = loadGltf(join(CONFORMANCE, c.file));
-      const meshes = decodeGltfStreams(g);
-      assert.ok(meshes.some((m) => decodedFormMismatches(g, m).length > 0), 'no mismatch found');
+      const { v } = violations(g);
+      const found = new Set(v.map((x) => x.rule));
+      assert.ok(found.has(c.rule), `${c.rule} not found; found ${JSON.stringify(v.slice(0, 3))}`);
+      // Nothing beyond the case's own rule and those it lists as also broken.
+      const allowed = new Set([c.rule, ...(c.also || []).map((x) => ruleOfCode.get(x) ?? x)]);
+      for (const x of v) assert.ok(allowed.has(x.rule), `unexpected ${x.rule}: ${x.message}`);
     });
   } else if (c.code === 'STREAM_INVALID') {
     test(`corpus ${c.file}: stream rejected (${c.note})`, () => {
@@ -298,6 +315,53 @@ for (const c of corpus) {
       assertRejects(() => decodeGltfStreams(g), named ? named[0] : null, c.file);
     });
   }
+}
+
+test('corpus: every case of R20, R22, R23, R26-R29 is checked, and the valid files too', () => {
+  const byRule = (r) => corpus.filter((c) => !c.valid && c.rule === r).length;
+  for (const r of ['R20', 'R22', 'R23', 'R26', 'R27', 'R28', 'R29']) assert.ok(byRule(r) > 0, `no corpus case of ${r}`);
+  assert.ok(corpus.some((c) => c.valid && !/earlier-form/.test(c.file)) && corpus.some((c) => c.valid && /earlier-form/.test(c.file)), 'valid files of both forms');
+});
+
+// ---------------------------------------------------------------------------------------------
+// Invalid decoder vectors (conformance/vectors/manifests/invalid.json): each rejected with its
+// rule (or one of otherRules; for A.15-1 the connectivityRule named in the message), with its
+// code or the spec's (specCode), at its stage: for stage 'section' every section before it is
+// accepted and section `section` is rejected.
+
+const INVALID_MANIFEST = join(VECTORS, 'manifests', 'invalid.json');
+const invalidVectors = existsSync(INVALID_MANIFEST) ? JSON.parse(readFileSync(INVALID_MANIFEST, 'utf8')).vectors : [];
+
+test('conformance/vectors/manifests/invalid.json lists invalid vectors', () => {
+  assert.ok(invalidVectors.length > 0, `no vectors in ${INVALID_MANIFEST}`);
+});
+
+function checkRejection(e, v) {
+  assert.ok(e instanceof MorphpackError, `${v.file}: not a MorphpackError: ${e && e.stack}`);
+  const rules = [v.rule, ...(v.otherRules || [])];
+  assert.ok(rules.includes(e.rule), `${v.file}: rule ${e.rule}, expected ${rules.join(' or ')}: ${e.message}`);
+  if (v.connectivityRule) assert.match(e.message, new RegExp(`\\b${v.connectivityRule}\\b`), `${v.file}: ${e.message}`);
+  const codes = [v.code, v.specCode].filter(Boolean);
+  assert.ok(codes.includes(e.code), `${v.file}: code ${e.code}, expected ${codes.join(' or ')}`);
+  return true;
+}
+
+for (const v of invalidVectors) {
+  test(`invalid vector ${v.file}: rejected with ${v.rule} at ${v.stage}${v.stage === 'section' ? ` ${v.section}` : ''}`, () => {
+    const u8 = new Uint8Array(readFileSync(join(VECTORS, v.file)));
+    assert.throws(() => decodeContainer(u8), (e) => checkRejection(e, v));
+    if (v.stage === 'container') return;
+    const c = parseContainer(u8);
+    if (v.stage === 'header' || v.stage === 'create') {
+      if (v.stage === 'create') readHeader(c.sections[0]);
+      assert.throws(() => createDecoder(c.sections[0], c.triangles), (e) => checkRejection(e, v));
+      return;
+    }
+    assert.equal(v.stage, 'section');
+    const d = createDecoder(c.sections[0], c.triangles);
+    for (let i = 1; i < v.section; i++) d.addSection(c.sections[i]);
+    assert.throws(() => d.addSection(c.sections[v.section]), (e) => checkRejection(e, v));
+  });
 }
 
 // ---------------------------------------------------------------------------------------------
