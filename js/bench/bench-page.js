@@ -67,7 +67,7 @@ async function decodeTimes({ morphpackUrl, fastUrl, gltfpackUrl, reps }) {
   const streams = await compressedMeshes(mp, location.href);
   const fastStreams = fast ? await compressedMeshes(fast, location.href) : null;
   const views = meshoptViews(gp);
-  const samples = { mpDecode: [], mpFastDecode: [], mpScene: [], mpFastScene: [], meshoptDecode: [], gltfpackScene: [] };
+  const samples = { mpDecode: [], mpFastDecode: [], mpScene: [], mpBounds: [], mpFastScene: [], meshoptDecode: [], gltfpackScene: [] };
   const time = async (key, fn) => {
     const t0 = performance.now();
     await fn();
@@ -85,6 +85,8 @@ async function decodeTimes({ morphpackUrl, fastUrl, gltfpackUrl, reps }) {
     });
     let g;
     await time('mpScene', async () => { g = await parseScene(mp, true, renderer); });
+    // The plugin computes the bounds (every frame) when they are first read: at the first render.
+    await time('mpBounds', () => { g.scene.traverse((o) => o.geometry && o.geometry.boundingSphere); });
     disposeScene(g);
     if (fast) {
       await time('mpFastScene', async () => { g = await parseScene(fast, true, renderer); });

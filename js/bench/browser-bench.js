@@ -10,7 +10,8 @@
 //    GLTFLoader + MeshoptDecoder on the gltfpack -cc file of the same frames (made as
 //    bench/run.py makes it: peer_tool prepare, peer_tool write-gltf, gltfpack -cc -vp N, with
 //    the smallest -vp of bench/results/results.json whose KG is <= 0.1428), and the
-//    meshoptimizer decode of its compressed views alone. Medians of --reps, interleaved.
+//    meshoptimizer decode of its compressed views alone; and the plugin's bounds, computed when
+//    first read (at the first render), after the scene. Medians of --reps, interleaved.
 // 2. Progressive: chickenCrossing packed with --levels 4; after COARSE and after each LEVEL,
 //    the file bytes received and the KG error of the animation three.js then displays
 //    (every frame, morphpack eval against the source frames).
@@ -87,6 +88,7 @@ async function main() {
         console.log(`${s.seq}: morphpack ${s.mp.bytes} B (K ${m.basisCount}, KG ${m.kgError.toFixed(4)}), --fast-decode ${s.fast.bytes} B; gltfpack -cc -vp ${s.g.vp} ${s.gp.bytes} B (KG ${s.g.kg.toFixed(4)} in results.json)`);
         console.log(`  wasm decode to basis + coefficients: ${fmt(t.mpDecode.median)} ms (--fast-decode ${fmt(t.mpFastDecode && t.mpFastDecode.median)} ms); meshoptimizer decode of the gltfpack views: ${fmt(t.meshoptDecode.median)} ms`);
         console.log(`  to a playable three.js scene: morphpack ${fmt(t.mpScene.median)} ms (--fast-decode ${fmt(t.mpFastScene && t.mpFastScene.median)} ms); GLTFLoader + MeshoptDecoder on gltfpack ${fmt(t.gltfpackScene.median)} ms  (medians of ${t.mpDecode.n})`);
+        if (t.mpBounds) console.log(`  bounds over every frame, computed by the plugin when first read (first render): ${fmt(t.mpBounds.median)} ms`);
       }
     }
 

@@ -4,13 +4,13 @@
 // comparison, and the time of the first read of every geometry's boundingSphere (the plugin
 // computes the bounds then). Profile the stages with `node --cpu-prof bench/plugin_parse.mjs FILE`.
 //
-//   node bench/plugin_parse.mjs [--reps 9] [--path auto|morph|cpu] [--max-morph N] FILE.glb...
+//   node bench/plugin_parse.mjs [--reps 9] [--path auto|morph|cpu] [--max-morph N] [--plugin FILE.js] FILE.glb...
 import { readFileSync } from 'node:fs';
 import { basename } from 'node:path';
 import { performance } from 'node:perf_hooks';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MorphpackDecoder } from 'morphpack';
-import { GLTFMorphPCACompression } from '../three/GLTFMorphPCACompression.js';
+import { pathToFileURL } from 'node:url';
 import { parseGltf, morphStreams } from '../test/helpers/gltf.js';
 
 const argv = process.argv.slice( 2 );
@@ -27,6 +27,8 @@ const opt = ( name, def ) => {
 const reps = Number( opt( '--reps', 9 ) );
 const path = opt( '--path', 'auto' );
 const maxMorphTargets = Number( opt( '--max-morph', 2048 ) ); // SwiftShader's layer count
+const pluginPath = opt( '--plugin', null ); // another copy of the plugin, to compare versions
+const { GLTFMorphPCACompression } = await import( pluginPath ? pathToFileURL( pluginPath ).href : '../three/GLTFMorphPCACompression.js' );
 const median = ( v ) => [ ...v ].sort( ( a, b ) => a - b )[ v.length >> 1 ];
 
 await MorphpackDecoder.ready;
@@ -64,9 +66,10 @@ for ( const file of argv ) {
 
 		}
 
-		const b0 = performance.now();
+		const b0 = process.cpuUsage();
 		gltf.scene.traverse( ( o ) => o.geometry && o.geometry.boundingSphere );
-		if ( r > 0 ) bnd.push( performance.now() - b0 );
+		const bc = process.cpuUsage( b0 );
+		if ( r > 0 ) bnd.push( ( bc.user + bc.system ) / 1000 );
 		gltf.scene.traverse( ( o ) => {
 
 			if ( ! info && GLTFMorphPCACompression.getInfo( o ) ) info = GLTFMorphPCACompression.getInfo( o );
@@ -83,7 +86,7 @@ for ( const file of argv ) {
 	}
 
 	const i = info || {};
-	console.log( `${basename( file )}: V ${i.vertexCount} K ${i.basisCount} F ${i.frameCount} path ${i.path}; parse ${median( wall ).toFixed( 1 )} ms wall, ${median( cpu ).toFixed( 1 )} ms CPU; bounds when first read ${median( bnd ).toFixed( 1 )} ms` +
+	console.log( `${basename( file )}: V ${i.vertexCount} K ${i.basisCount} F ${i.frameCount} path ${i.path}; parse ${median( wall ).toFixed( 1 )} ms wall, ${median( cpu ).toFixed( 1 )} ms CPU; bounds when first read ${median( bnd ).toFixed( 1 )} ms CPU` +
 		( dec.length ? `; wasm decode alone ${median( dec ).toFixed( 1 )} ms` : '' ) + ` (medians of ${reps})` );
 
 }

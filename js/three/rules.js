@@ -30,6 +30,10 @@ export const RULE_CODES = Object.freeze( {
 	FALLBACK_MISMATCH: 'FALLBACK_MISMATCH', // R23
 	CONNECTIVITY_LAYOUT_INVALID: 'CONNECTIVITY_LAYOUT_INVALID', // R24
 	CONNECTIVITY_MISMATCH: 'CONNECTIVITY_MISMATCH', // R25
+	DECODED_ACCESSOR_SPARSE: 'DECODED_ACCESSOR_SPARSE', // R26
+	STREAM_FEATURES_MISMATCH: 'STREAM_FEATURES_MISMATCH', // R27
+	FALLBACK_BUFFER_INVALID: 'FALLBACK_BUFFER_INVALID', // R28
+	DERIVED_BOUNDS_INVALID: 'DERIVED_BOUNDS_INVALID', // R29
 	// Not rules of section 6: the validator's codes for core glTF the checks need.
 	FILE_INVALID: 'FILE_INVALID',
 	GLTF_DATA_INVALID: 'GLTF_DATA_INVALID',
@@ -39,7 +43,12 @@ export const RULE_CODES = Object.freeze( {
 	ABORTED: 'ABORTED',
 } );
 
+import { decodedForm, restWeights } from './decoded_form.js';
+
 const C = RULE_CODES;
+
+/** The bitstream features of spec section 3.1 by HEADER flag: bit 0, bit 1. */
+export const STREAM_FEATURES = Object.freeze( [ 'connectivity', 'staticTables' ] );
 
 const COMPONENT_SIZES = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
 const TYPE_SIZES = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
@@ -102,6 +111,13 @@ export function parseExtension( json, meshIndex ) {
 
 	};
 
+	const numbers3 = ( v, p, key, test = Number.isFinite, what = 'finite numbers' ) => {
+
+		if ( ! Array.isArray( v ) || v.length !== 3 || v.some( ( n ) => typeof n !== 'number' || ! test( n ) ) ) bad( p, `'${key}' is not an array of 3 ${what}` );
+		return v.slice();
+
+	};
+
 	const x = { mesh: meshIndex, ptr };
 	x.V = integer( e, ptr, 'vertexCount', 1 );
 	x.F = integer( e, ptr, 'frameCount', 1 );
@@ -128,7 +144,15 @@ export function parseExtension( json, meshIndex ) {
 
 		const pp = `${ptr}/primitives/${i}`;
 		if ( ! isObject( po ) ) bad( pp, 'a primitive entry is not an object' );
-		return { vertexMap: po.vertexMap !== undefined ? integer( po, pp, 'vertexMap', 0 ) : - 1 };
+		const out = { vertexMap: po.vertexMap !== undefined ? integer( po, pp, 'vertexMap', 0 ) : - 1 };
+		for ( const key of [ 'animatedMin', 'animatedMax' ] ) {
+
+			if ( po[ key ] === undefined ) continue;
+			out[ key ] = numbers3( po[ key ], `${pp}/${key}`, key );
+
+		}
+
+		return out;
 
 	} );
 	if ( e.clips === undefined ) bad( ptr, "required property 'clips' is missing" );
@@ -157,6 +181,39 @@ export function parseExtension( json, meshIndex ) {
 
 	}
 
+	// Version 2 (spec section 3.1, 3.5): streamFeatures and decodedForm, both or neither.
+	const hasFeatures = e.streamFeatures !== undefined, hasForm = e.decodedForm !== undefined;
+	if ( hasFeatures !== hasForm ) {
+
+		bad( ptr, hasFeatures ? "'streamFeatures' is present without 'decodedForm' (both or neither, spec section 3.1)"
+			: "'decodedForm' is present without 'streamFeatures' (both or neither, spec section 3.1)" );
+
+	}
+
+	x.features = null;
+	x.decodedForm = null;
+	if ( hasFeatures ) {
+
+		const f = e.streamFeatures;
+		const fp = ptr + '/streamFeatures';
+		if ( ! Array.isArray( f ) || f.some( ( n ) => typeof n !== 'string' ) ) bad( fp, "'streamFeatures' is not an array of strings" );
+		if ( new Set( f ).size !== f.length ) bad( fp, "'streamFeatures' names a feature twice" );
+		x.features = f.slice();
+		const d = e.decodedForm;
+		const dp = ptr + '/decodedForm';
+		if ( ! isObject( d ) ) bad( dp, "'decodedForm' is not an object" );
+		for ( const key of [ 'baseOffset', 'meanScale', 'basisExponent' ] ) if ( d[ key ] === undefined ) bad( dp, `required property '${key}' is missing` );
+		x.decodedForm = {
+			baseOffset: numbers3( d.baseOffset, dp + '/baseOffset', 'baseOffset' ),
+			meanScale: numbers3( d.meanScale, dp + '/meanScale', 'meanScale', ( n ) => Number.isFinite( n ) && Math.fround( n ) > 0, 'numbers > 0' ),
+			basisExponent: numbers3( d.basisExponent, dp + '/basisExponent', 'basisExponent', ( n ) => Number.isInteger( n ) && n >= - 126 && n <= 103, 'integers from -126 to 103' ),
+		};
+		if ( x.decodedForm.baseOffset.some( ( n ) => ! Number.isFinite( Math.fround( n ) ) ) ) bad( dp + '/baseOffset', "'baseOffset' is not representable as float32" );
+		if ( x.decodedForm.meanScale.some( ( n ) => ! Number.isFinite( Math.fround( n ) ) ) ) bad( dp + '/meanScale', "'meanScale' is not representable as float32" );
+
+	}
+
+	x.form = decodedForm( x.decodedForm );
 	x.views = [ x.sections.header ];
 	x.viewNames = [ 'header' ];
 	if ( x.sections.connectivity !== undefined ) {
@@ -311,10 +368,10 @@ export function checkPrimitives( json, x ) {
 			if ( info.vertexMap >= 0 ) fail( C.CONNECTIVITY_LAYOUT_INVALID, xp + '/vertexMap', 'with sections.connectivity the primitive must not have a vertexMap' );
 			const acc = info.indices >= 0 ? accessors[ info.indices ] : undefined;
 			if ( ! isObject( acc ) ) fail( C.CONNECTIVITY_LAYOUT_INVALID, prim.indices !== undefined ? pp + '/indices' : pp, 'with sections.connectivity the primitive must have a valid indices accessor' );
-			const typeOk = acc.type === 'SCALAR' && ( acc.componentType === 5125 || ( acc.componentType === 5123 && x.V <= 65536 ) );
+			const typeOk = acc.type === 'SCALAR' && ( acc.componentType === 5125 || ( acc.componentType === 5123 && x.V <= 65535 ) );
 			if ( ! typeOk || acc.bufferView !== undefined || acc.sparse !== undefined || accessorCount( acc ) < 0 ) {
 
-				fail( C.CONNECTIVITY_LAYOUT_INVALID, pp + '/indices', `with sections.connectivity indices accessors[${info.indices}] must be SCALAR UNSIGNED_INT (or UNSIGNED_SHORT when vertexCount <= 65536) with neither bufferView nor sparse` );
+				fail( C.CONNECTIVITY_LAYOUT_INVALID, pp + '/indices', `with sections.connectivity indices accessors[${info.indices}] must be SCALAR UNSIGNED_INT (or UNSIGNED_SHORT when vertexCount <= 65535) with neither bufferView nor sparse` );
 
 			}
 
@@ -452,11 +509,34 @@ export function checkChannelsAndWeights( json, x ) {
 		} );
 
 	} );
+	// R20: the rest weights (frame 0) of section 2, within the tolerance of section 10; in a
+	// file of the earlier form, when present, 3K + 3 zeros.
 	const T = 3 * x.K + 3;
+	const rest = restWeights( x.K, x.form );
+	let magnitude = 0;
+	for ( const v of rest ) magnitude = Math.max( magnitude, Math.abs( v ) );
+	const tol = tolerance( magnitude );
 	const check = ( w, p ) => {
 
-		if ( w === undefined ) return;
-		if ( ! Array.isArray( w ) || w.length !== T || w.some( ( v ) => v !== 0 ) ) fail( C.DEFAULT_WEIGHTS_INVALID, p, `the weights are not ${T} zeros (3K + 3)` );
+		if ( w === undefined ) {
+
+			if ( ! x.form.legacy && p.startsWith( '/meshes/' ) ) fail( C.DEFAULT_WEIGHTS_INVALID, `/meshes/${x.mesh}`, `mesh.weights is missing (required with decodedForm: the ${T} rest weights)` );
+			return;
+
+		}
+
+		if ( ! Array.isArray( w ) || w.length !== T ) fail( C.DEFAULT_WEIGHTS_INVALID, p, `the weights are not an array of 3K + 3 = ${T} numbers` );
+		for ( let t = 0; t < T; t ++ ) {
+
+			if ( typeof w[ t ] !== 'number' || ! ( Math.abs( w[ t ] - rest[ t ] ) <= tol ) ) {
+
+				fail( C.DEFAULT_WEIGHTS_INVALID, `${p}/${t}`, x.form.legacy
+					? `the weights are not ${T} zeros (3K + 3; a file without decodedForm)`
+					: `weight ${t} is ${w[ t ]}, the rest weight (codec frame 0: 3K zeros, then -c/D) is ${rest[ t ]}` );
+
+			}
+
+		}
 
 	};
 
@@ -489,6 +569,174 @@ export function decodedAccessors( json, x ) {
 	}
 
 	return out;
+
+}
+
+/**
+ * Spec section 8.1 step 1, from the JSON alone (before any section is fetched): a name of
+ * streamFeatures that this version does not define is refused (R27: no HEADER flag of this
+ * bitstream version can match it). Returns the known features the decoder lacks (`supported`:
+ * the names it implements); the caller refuses the stream when there are any.
+ */
+export function checkStreamFeatureNames( x, supported = STREAM_FEATURES ) {
+
+	if ( ! x.features ) return [];
+	x.features.forEach( ( f, i ) => {
+
+		if ( ! STREAM_FEATURES.includes( f ) ) {
+
+			fail( C.STREAM_FEATURES_MISMATCH, `${x.ptr}/streamFeatures/${i}`, `'${f}' is not a bitstream feature of this version (${STREAM_FEATURES.join( ', ' )}): the stream needs a later decoder` );
+
+		}
+
+	} );
+	return x.features.filter( ( f ) => ! supported.includes( f ) );
+
+}
+
+/** R26: no accessor of the decoded form has `sparse`. */
+export function checkNotSparse( json, x ) {
+
+	for ( const a of decodedAccessors( json, x ) ) {
+
+		const acc = json.accessors[ a ];
+		if ( isObject( acc ) && acc.sparse !== undefined ) {
+
+			fail( C.DECODED_ACCESSOR_SPARSE, `/accessors/${a}/sparse`, `accessors[${a}] of the decoded form of mesh ${x.mesh} has sparse (the extension supplies its data)` );
+
+		}
+
+	}
+
+}
+
+/**
+ * R28: every buffer's fallback marker has fallbackByteOffset from 0 to byteLength, and the buffer
+ * views at or after it are used only by accessors of the decoded form of the meshes `exts`.
+ * Returns a Map buffer index -> fallbackByteOffset.
+ */
+export function checkFallbackMarkers( json, exts ) {
+
+	const markers = new Map();
+	const decoded = new Set();
+	for ( const x of exts ) for ( const a of decodedAccessors( json, x ) ) decoded.add( a );
+	const users = new Map(); // buffer view -> what uses it other than a decoded accessor
+	const use = ( v, what ) => {
+
+		if ( isInt( v ) && ! users.has( v ) ) users.set( v, what );
+
+	};
+
+	( json.accessors || [] ).forEach( ( a, i ) => {
+
+		if ( ! isObject( a ) ) return;
+		if ( ! decoded.has( i ) ) use( a.bufferView, `accessors[${i}]` );
+		if ( isObject( a.sparse ) ) {
+
+			use( a.sparse.indices?.bufferView, `accessors[${i}].sparse.indices` );
+			use( a.sparse.values?.bufferView, `accessors[${i}].sparse.values` );
+
+		}
+
+	} );
+	( json.images || [] ).forEach( ( im, i ) => use( im?.bufferView, `images[${i}]` ) );
+	for ( const x of exts ) x.views.forEach( ( v, i ) => use( v, `meshes[${x.mesh}] sections.${x.viewNames[ i ]}` ) );
+	( json.buffers || [] ).forEach( ( b, i ) => {
+
+		const m = isObject( b ) && isObject( b.extensions ) ? b.extensions[ EXTENSION_NAME ] : undefined;
+		if ( m === undefined ) return;
+		const p = `/buffers/${i}/extensions/${EXTENSION_NAME}`;
+		if ( ! isObject( m ) ) fail( C.FALLBACK_BUFFER_INVALID, p, 'the fallback marker is not an object' );
+		const o = m.fallbackByteOffset;
+		if ( ! isInt( o ) || o < 0 || ( isInt( b.byteLength ) && o > b.byteLength ) ) {
+
+			fail( C.FALLBACK_BUFFER_INVALID, p + '/fallbackByteOffset', `fallbackByteOffset ${o} is not an integer from 0 to the buffer's byteLength ${b.byteLength}` );
+
+		}
+
+		( json.bufferViews || [] ).forEach( ( bv, v ) => {
+
+			if ( ! isObject( bv ) || bv.buffer !== i ) return;
+			const end = ( bv.byteOffset || 0 ) + ( bv.byteLength || 0 );
+			if ( end > o && users.has( v ) ) {
+
+				fail( C.FALLBACK_BUFFER_INVALID, p + '/fallbackByteOffset', `bufferViews[${v}] (bytes up to ${end}) reaches fallbackByteOffset ${o} but is used by ${users.get( v )}, not only by accessors of the decoded form` );
+
+			}
+
+		} );
+		markers.set( i, o );
+
+	} );
+	return markers;
+
+}
+
+/** R27 against the HEADER's flags (after readHeader). */
+export function checkStreamFeatures( x, info ) {
+
+	if ( ! x.features ) return;
+	const want = [];
+	if ( info.hasConnectivity ) want.push( 'connectivity' );
+	if ( info.hasStaticTables ) want.push( 'staticTables' );
+	const have = new Set( x.features );
+	if ( want.length !== have.size || want.some( ( f ) => ! have.has( f ) ) ) {
+
+		fail( C.STREAM_FEATURES_MISMATCH, x.ptr + '/streamFeatures', `streamFeatures is [${x.features.join( ', ' )}], the HEADER's flags set [${want.join( ', ' )}]` );
+
+	}
+
+}
+
+/**
+ * R29 for primitive p (validate mode): `lo`, `hi` bound the primitive's decoded positions over
+ * every codec frame (f64). The box derived from the accessors' min/max (section 2.1) contains
+ * them, and animatedMin / animatedMax bound them within the tolerance of section 10.
+ */
+export function checkDerivedBounds( json, x, p, lo, hi ) {
+
+	if ( x.form.legacy ) return;
+	const prim = json.meshes[ x.mesh ].primitives[ p ];
+	const accessors = json.accessors;
+	const magnitude = Math.max( ...lo.map( Math.abs ), ...hi.map( Math.abs ) );
+	const tol = tolerance( magnitude );
+	const base = accessors[ prim.attributes.POSITION ];
+	const reach = [ 0, 0, 0 ];
+	for ( const t of prim.targets ) {
+
+		const acc = accessors[ t.POSITION ];
+		for ( let a = 0; a < 3; a ++ ) reach[ a ] = Math.max( reach[ a ], Math.abs( acc.min?.[ a ] ?? 0 ), Math.abs( acc.max?.[ a ] ?? 0 ) );
+
+	}
+
+	for ( let a = 0; a < 3; a ++ ) {
+
+		const dlo = base.min[ a ] - reach[ a ], dhi = base.max[ a ] + reach[ a ];
+		if ( ! ( dlo <= lo[ a ] + tol && dhi >= hi[ a ] - tol ) ) {
+
+			fail( C.DERIVED_BOUNDS_INVALID, `/meshes/${x.mesh}/primitives/${p}`, `axis ${a}: the box derived from min/max (section 2.1) is [${dlo}, ${dhi}], the decoded positions reach [${lo[ a ]}, ${hi[ a ]}]` );
+
+		}
+
+	}
+
+	const e = x.primitives[ p ];
+	const ep = `${x.ptr}/primitives/${p}`;
+	for ( let a = 0; a < 3; a ++ ) {
+
+		if ( e.animatedMin && ! ( Math.abs( Math.fround( e.animatedMin[ a ] ) - lo[ a ] ) <= tol ) ) {
+
+			fail( C.DERIVED_BOUNDS_INVALID, `${ep}/animatedMin/${a}`, `animatedMin[${a}] is ${e.animatedMin[ a ]}, the decoded positions' minimum is ${lo[ a ]}` );
+
+		}
+
+		if ( e.animatedMax && ! ( Math.abs( Math.fround( e.animatedMax[ a ] ) - hi[ a ] ) <= tol ) ) {
+
+			fail( C.DERIVED_BOUNDS_INVALID, `${ep}/animatedMax/${a}`, `animatedMax[${a}] is ${e.animatedMax[ a ]}, the decoded positions' maximum is ${hi[ a ]}` );
+
+		}
+
+	}
 
 }
 
