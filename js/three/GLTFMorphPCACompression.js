@@ -438,6 +438,9 @@ function boundsOfVertex( c, i ) {
 export function frameBox( mean, basis, q, K, F, s, verts ) {
 
 	const c = boundsSetUp( mean, basis, q, K, F, s, verts );
+	// Every 16th vertex first: the box of those is close to the whole one and prunes the rest
+	// from the start (a vertex scanned twice changes nothing).
+	if ( verts.length > 64 ) for ( let i = 0; i < verts.length; i += 16 ) boundsOfVertex( c, i );
 	for ( let i = 0; i < verts.length; i ++ ) boundsOfVertex( c, i );
 	return { min: Array.from( c.lo ), max: Array.from( c.hi ) };
 
