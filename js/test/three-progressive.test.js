@@ -253,3 +253,30 @@ test( 'progressive over a .glb: its JSON by range requests, then the BIN chunk s
 	a.forEach( ( s, i ) => t.assert.deepStrictEqual( Array.from( s.meshes[ 0 ] ), Array.from( b[ i ].meshes[ 0 ] ) ) );
 
 } );
+
+test( 'progressive, fallback form: the bytes after the buffer\'s fallback marker are never requested', { skip }, async ( t ) => {
+
+	const src = cached( 'blob-p.glb', [ 'sample', '--frames', '30', '--resolution', '16' ] );
+	const gltfFile = cached( 'blob-progressive-fallback.gltf', [ 'pack', src, '--fallback', '--levels', String( LEVELS ) ] );
+	const json = JSON.parse( readFileSync( gltfFile, 'utf8' ) );
+	const bin = new Uint8Array( readFileSync( join( dirname( gltfFile ), json.buffers[ 0 ].uri ) ) );
+	const marker = json.buffers[ 0 ].extensions?.EXT_morph_pca_compression?.fallbackByteOffset;
+	t.assert.ok( marker > 0 && marker < bin.length, `the writer marks the fallback data (${marker} of ${bin.length} bytes)` );
+	const gate = gatedFetch( bin, 0, 0 );
+	const { gltf, plugin } = await load( readFileSync( gltfFile, 'utf8' ), { path: 'http://127.0.0.1/assets/', options: { progressive: { fetch: gate.fetch } } } );
+	await plugin.complete;
+	t.assert.strictEqual( GLTFMorphPCACompression.getInfo( meshesOf( gltf.scene )[ 0 ] ).levelsRefined, LEVELS );
+	t.assert.ok( gate.requests.length > 0 && gate.requests.every( ( [ , , to ] ) => to <= marker ), `requests ${JSON.stringify( gate.requests.map( ( r ) => r.slice( 1 ) ) )}, marker ${marker}` );
+	// It plays the stream's decoded form: the same as the fallback data.
+	const { gltf: reference } = await load( arrayBufferOf( cached( 'blob-progressive-fallback-unpacked.glb', [ 'unpack', gltfFile ] ) ), { decoder: false } );
+	const times = clipTimes( gltf.animations[ 0 ] );
+	const at = [ times[ 0 ], times[ 7 ], times[ times.length - 1 ] ];
+	const a = positionsAt( gltf, 0, at ), b = positionsAt( reference, 0, at );
+	for ( let i = 0; i < at.length; i ++ ) {
+
+		const { difference, magnitude } = maxDifference( a[ i ].meshes[ 0 ], b[ i ].meshes[ 0 ] );
+		t.assert.ok( difference <= tolerance( magnitude ), `t=${at[ i ]}: differs by ${difference}` );
+
+	}
+
+} );

@@ -20,10 +20,13 @@ function files() {
 
 	const src = sample( 'blob.glb', [ '--frames', '24', '--resolution', '10' ] );
 	const required = cached( 'blob-required.glb', [ 'pack', src, '--required', '--levels', '2' ] );
-	const fallback = cached( 'blob-fallback.glb', [ 'pack', src, '--levels', '2' ] );
+	const fallback = cached( 'blob-fallback.glb', [ 'pack', src, '--fallback', '--levels', '2' ] );
+	// The earlier form (extension version 1: no decodedForm, integer targets, zero rest weights).
+	const legacy = cached( 'blob-legacy.glb', [ 'pack', src, '--required', '--legacy-form', '--levels', '2' ] );
 	return {
-		src, required, fallback,
+		src, required, fallback, legacy,
 		requiredUnpacked: cached( 'blob-required-unpacked.glb', [ 'unpack', required ] ),
+		legacyUnpacked: cached( 'blob-legacy-unpacked.glb', [ 'unpack', legacy ] ),
 		fallbackUnpacked: cached( 'blob-fallback-unpacked.glb', [ 'unpack', fallback ] ),
 	};
 
@@ -67,12 +70,111 @@ test( 'bounds come from every decoded frame, not from the target min/max', { ski
 
 	}
 
-	// What three.js makes of the unpacked form alone (targets holding integers): far too large.
-	const { gltf: plain } = await load( arrayBufferOf( f.requiredUnpacked ), { decoder: false } );
+	// What three.js makes of the unpacked form alone: with the version 2 scaling (spec 2.1) the
+	// box it derives from min/max is the animated box up to a pad (it was far too large with the
+	// earlier form's integer targets). The plugin's is the animated box in both forms.
 	const { gltf } = await load( arrayBufferOf( f.required ) );
-	const r0 = meshesOf( plain.scene )[ 0 ].geometry.boundingSphere.radius;
 	const r1 = meshesOf( gltf.scene )[ 0 ].geometry.boundingSphere.radius;
-	t.assert.ok( r0 > 20 * r1, `three.js's own sphere ${r0}, ours ${r1}` );
+	const { gltf: plain } = await load( arrayBufferOf( f.requiredUnpacked ), { decoder: false } );
+	const r0 = meshesOf( plain.scene )[ 0 ].geometry.boundingSphere.radius;
+	t.assert.ok( r0 >= r1 * ( 1 - 1e-3 ) && r0 < 1.01 * r1, `version 2: three.js's own sphere ${r0}, ours ${r1}` );
+	const { gltf: legacy } = await load( arrayBufferOf( f.legacy ) );
+	checkBounds( t, legacy );
+
+} );
+
+test( 'a file of the earlier form (no decodedForm) plays like its unpacked form, on every path', { skip }, async ( t ) => {
+
+	const f = files();
+	const { gltf: reference } = await load( arrayBufferOf( f.legacyUnpacked ), { decoder: false } );
+	for ( const path of [ 'morph', 'cpu' ] ) {
+
+		const { gltf, plugin } = await load( arrayBufferOf( f.legacy ), { options: { path, normals: 'static', validate: true } } );
+		t.assert.strictEqual( plugin.active, true );
+		const mesh = meshesOf( gltf.scene )[ 0 ];
+		if ( path === 'morph' ) {
+
+			// The earlier form's decoded form: integer basis targets, unit mean targets.
+			const targets = mesh.geometry.morphAttributes.position;
+			const K = GLTFMorphPCACompression.getInfo( mesh ).basisCount;
+			t.assert.ok( targets[ 0 ].array.every( ( v ) => Number.isInteger( v ) ) );
+			t.assert.strictEqual( targets[ 3 * K ].array[ 0 ], 1 );
+			t.assert.ok( mesh.morphTargetInfluences.every( ( w ) => w === 0 ), 'rest weights all zero' );
+
+		}
+
+		comparePlayback( t, gltf, reference, { frames: 24 } );
+
+	}
+
+} );
+
+test( 'version 2: targets q 2^e and D, rest weights -c/D, the same positions as the unpacked file', { skip }, async ( t ) => {
+
+	const f = files();
+	const { gltf: plain } = await load( arrayBufferOf( f.requiredUnpacked ), { decoder: false } );
+	const { gltf } = await load( arrayBufferOf( f.required ), { options: { path: 'morph' } } );
+	const a = meshesOf( gltf.scene )[ 0 ], b = meshesOf( plain.scene )[ 0 ];
+	// `morphpack unpack` writes the decoded form of section 2: the plugin holds the same data.
+	const close = ( x, y, what ) => {
+
+		let d = 0, m = 0;
+		for ( let i = 0; i < x.length; i ++ ) {
+
+			d = Math.max( d, Math.abs( x[ i ] - y[ i ] ) );
+			m = Math.max( m, Math.abs( y[ i ] ) );
+
+		}
+
+		t.assert.ok( d <= Math.pow( 2, - 16 ) * ( 1 + m ), `${what}: differs by ${d}` );
+
+	};
+
+	close( a.geometry.attributes.position.array, b.geometry.attributes.position.array, 'base POSITION' );
+	const ta = a.geometry.morphAttributes.position, tb = b.geometry.morphAttributes.position;
+	t.assert.strictEqual( ta.length, tb.length );
+	for ( let i = 0; i < ta.length; i ++ ) t.assert.deepStrictEqual( Array.from( ta[ i ].array ), Array.from( tb[ i ].array ), `target ${i} exact` );
+	close( a.morphTargetInfluences, b.morphTargetInfluences, 'rest weights' );
+	t.assert.ok( a.morphTargetInfluences.slice( -3 ).some( ( w ) => w !== 0 ), 'the rest weights bring the centred base back to frame 0' );
+	close( gltf.animations[ 0 ].tracks[ 0 ].values, plain.animations[ 0 ].tracks[ 0 ].values, 'clip weights' );
+
+} );
+
+test( 'streamFeatures: a feature the decoder lacks is refused from the JSON alone', { skip }, async ( t ) => {
+
+	const f = files();
+	const calls = [];
+	// A decoder that implements no bitstream feature, and records what it is asked to decode.
+	const decoder = {
+		supported: true, ready: MorphpackDecoder.ready, features: [],
+		readHeader: ( h ) => ( calls.push( 'readHeader' ), MorphpackDecoder.readHeader( h ) ),
+		createStream: ( h, tri ) => ( calls.push( 'createStream' ), MorphpackDecoder.createStream( h, tri ) ),
+	};
+	const json = ( file ) => {
+
+		const bytes = new Uint8Array( readFileSync( file ) );
+		const n = new DataView( bytes.buffer ).getUint32( 12, true );
+		return JSON.parse( new TextDecoder().decode( bytes.subarray( 20, 20 + n ) ) );
+
+	};
+
+	const features = json( f.required ).meshes[ 0 ].extensions.EXT_morph_pca_compression.streamFeatures;
+	t.assert.ok( features.length > 0, `the required file uses features (${features})` );
+	await t.assert.rejects( load( arrayBufferOf( f.required ), { decoder } ), ( e ) => e.code === RULE_CODES.STREAM_FEATURES_MISMATCH && /lacks/.test( e.message ) );
+	t.assert.deepStrictEqual( calls, [], 'no section was decoded' );
+	// Not required: the plugin stands aside and the fallback plays (static-table coding, A.16).
+	const fast = cached( 'blob-fallback-fast.glb', [ 'pack', f.src, '--fallback', '--fast-decode', '--levels', '2' ] );
+	t.assert.deepStrictEqual( json( fast ).meshes[ 0 ].extensions.EXT_morph_pca_compression.streamFeatures, [ 'staticTables' ] );
+	const { gltf, plugin: standing } = await load( arrayBufferOf( fast ), { decoder } );
+	t.assert.strictEqual( standing.active, false );
+	t.assert.deepStrictEqual( calls, [], 'no section was decoded' );
+	const { gltf: reference } = await load( arrayBufferOf( cached( 'blob-fallback-fast-unpacked.glb', [ 'unpack', fast ] ) ), { decoder: false } );
+	comparePlayback( t, gltf, reference, { frames: 6 } );
+	t.assert.strictEqual( ( await load( arrayBufferOf( fast ), { decoder: { ...decoder, features: [ 'staticTables' ] } } ) ).plugin.active, true );
+
+	// With every feature it decodes.
+	const { plugin } = await load( arrayBufferOf( f.required ), { decoder: { ...decoder, features: [ 'connectivity', 'staticTables' ] } } );
+	t.assert.strictEqual( plugin.active, true );
 
 } );
 

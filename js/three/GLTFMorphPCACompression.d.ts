@@ -31,6 +31,11 @@ export declare const RULE_CODES: Readonly<{
 	FALLBACK_MISMATCH: 'FALLBACK_MISMATCH';
 	CONNECTIVITY_LAYOUT_INVALID: 'CONNECTIVITY_LAYOUT_INVALID';
 	CONNECTIVITY_MISMATCH: 'CONNECTIVITY_MISMATCH';
+	DECODED_ACCESSOR_SPARSE: 'DECODED_ACCESSOR_SPARSE';
+	/** Also: streamFeatures names a feature the decoder lacks (required form; checked before any section is fetched). */
+	STREAM_FEATURES_MISMATCH: 'STREAM_FEATURES_MISMATCH';
+	FALLBACK_BUFFER_INVALID: 'FALLBACK_BUFFER_INVALID';
+	DERIVED_BOUNDS_INVALID: 'DERIVED_BOUNDS_INVALID';
 	FILE_INVALID: 'FILE_INVALID';
 	GLTF_DATA_INVALID: 'GLTF_DATA_INVALID';
 	/** The file requires the extension and the plugin was given no (supported) decoder. */
@@ -52,6 +57,11 @@ export declare class MorphPCARuleError extends Error {
 export interface MorphPCADecoderLike {
 	readonly supported: boolean;
 	readonly ready: Promise<unknown>;
+	/**
+	 * The bitstream features (spec section 3.1 streamFeatures) it implements; when absent, every
+	 * feature of this version: 'connectivity', 'staticTables'.
+	 */
+	readonly features?: readonly string[];
 	readHeader( header: Uint8Array ): object;
 	createStream( header: Uint8Array, triangles: Uint32Array | null ): object;
 }
@@ -97,7 +107,7 @@ export interface GLTFMorphPCACompressionOptions {
 	 * vertices (measured worse on hard edges, spec 12.4).
 	 */
 	normalTopology?: 'split' | 'welded';
-	/** Also check R1, R2, R22, R23 and core data (GLB length, accessor ranges). Default false. */
+	/** Also check R1, R2, R22, R23, R29 and core data (GLB length, accessor ranges). Default false. */
 	validate?: boolean;
 	/**
 	 * Fetch the buffers holding the sections with fetch() and show each mesh after COARSE, refining
@@ -160,8 +170,17 @@ export declare function morphTargetLimit( renderer: WebGLRenderer ): number | un
 /** Rest normals turned by the rotation of the welded smooth normals (the rule of spec section 9). */
 export declare function transportNormals( rest: Float32Array, map: Uint32Array, n0: Float32Array, n1: Float32Array, out: Float32Array ): void;
 
-/** The clip weights of spec section 2. */
-export declare function clipWeights( mean: Float32Array, basis: Float32Array, K: number, F: number, step: number, first: number, count: number ): Float32Array;
+/** The scaling of the decoded form (spec section 2): offset c, scale D, exponent e, basisScale 2^e per axis. */
+export interface MorphPCADecodedForm {
+	readonly legacy: boolean;
+	readonly offset: readonly number[];
+	readonly scale: readonly number[];
+	readonly exponent: readonly number[];
+	readonly basisScale: readonly number[];
+}
+
+/** The clip weights of spec section 2 with the form's scaling (default: the earlier form, c = 0, D = 1, e = 0). */
+export declare function clipWeights( mean: Float32Array, basis: Float32Array, K: number, F: number, step: number, first: number, count: number, form?: MorphPCADecodedForm ): Float32Array;
 
 /**
  * The box of codec vertices `vertices` over every frame of the decoded form (mean, basis, q as

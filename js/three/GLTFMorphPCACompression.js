@@ -23,6 +23,7 @@
 
 import { Box3, BufferAttribute, BufferGeometry, DataTexture, FloatType, MeshDepthMaterial, MeshDistanceMaterial, NearestFilter, RGBADepthPacking, RGBAFormat, Sphere, Vector3 } from 'three';
 import * as R from './rules.js';
+import * as DF from './decoded_form.js';
 
 export { RULE_CODES, MorphPCARuleError, EXTENSION_NAME } from './rules.js';
 
@@ -73,7 +74,7 @@ export function morphTargetLimit( renderer ) {
 
 class StreamedBuffer {
 
-	constructor( url, base, length, signal, fetchImpl, deferred ) {
+	constructor( url, base, length, signal, fetchImpl, deferred, limit = length ) {
 
 		this.url = url;
 		this.base = base;
@@ -82,8 +83,9 @@ class StreamedBuffer {
 		this.fetch = fetchImpl;
 		this.bytes = new Uint8Array( length );
 		// [ start, end, filled ] in request order; filled counts bytes in from start.
-		const [ a, b ] = deferred || [ length, length ];
-		this.segments = [ [ 0, a ], [ b, length ], [ a, b ] ].filter( ( s ) => s[ 1 ] > s[ 0 ] ).map( ( s ) => ( { start: s[ 0 ], end: s[ 1 ], filled: 0 } ) );
+		// Bytes from `limit` on (the fallback marker, spec section 8.3) are never requested.
+		const [ a, b ] = deferred || [ limit, limit ];
+		this.segments = [ [ 0, a ], [ b, limit ], [ a, b ] ].filter( ( s ) => s[ 1 ] > s[ 0 ] ).map( ( s ) => ( { start: s[ 0 ], end: s[ 1 ], filled: 0 } ) );
 		this.waiting = [];
 		this.error = null;
 		this.started = false;
@@ -258,7 +260,7 @@ export async function fetchGLBPrefix( url, { fetch: fetchImpl = globalThis.fetch
 // ---------------------------------------------------------------------------------------------
 // Decoded data of one stream (a snapshot after COARSE or a LEVEL) and what is computed from it.
 
-function evaluateFrame0( mean, basis, q, V, K, F, s ) {
+function evaluateFrame0( mean, basis, q, V, K, F, s, offset = DF.LEGACY_FORM.offset ) {
 
 	// Frame 0's basis values, per axis, contiguous.
 	const b0 = new Float64Array( 3 * K );
@@ -275,9 +277,9 @@ function evaluateFrame0( mean, basis, q, V, K, F, s ) {
 
 		}
 
-		p[ 3 * v ] = mean[ 0 ] + s * x;
-		p[ 3 * v + 1 ] = mean[ F ] + s * y;
-		p[ 3 * v + 2 ] = mean[ 2 * F ] + s * z;
+		p[ 3 * v ] = mean[ 0 ] + s * x + offset[ 0 ];
+		p[ 3 * v + 1 ] = mean[ F ] + s * y + offset[ 1 ];
+		p[ 3 * v + 2 ] = mean[ 2 * F ] + s * z + offset[ 2 ];
 
 	}
 
@@ -446,30 +448,13 @@ export function frameBox( mean, basis, q, K, F, s, verts ) {
 
 }
 
-/** The clip weights of spec section 2 for codec frames first .. first + count - 1. */
-export function clipWeights( mean, basis, K, F, s, first, count ) {
+/**
+ * The clip weights of spec section 2 for codec frames first .. first + count - 1, scaled by the
+ * form of decoded_form.js (`decodedForm(json)`; the earlier form when omitted).
+ */
+export function clipWeights( mean, basis, K, F, s, first, count, form = DF.LEGACY_FORM ) {
 
-	const T = 3 * K + 3;
-	const w = new Float32Array( count * T );
-	for ( let j = 0; j < count; j ++ ) {
-
-		const g = first + j;
-		for ( let k = 0; k < K; k ++ ) {
-
-			for ( let a = 0; a < 3; a ++ ) {
-
-				const row = k * 3 * F + a * F;
-				w[ j * T + 3 * k + a ] = s * ( basis[ row + g ] - basis[ row ] );
-
-			}
-
-		}
-
-		for ( let a = 0; a < 3; a ++ ) w[ j * T + 3 * K + a ] = mean[ a * F + g ] - mean[ a * F ];
-
-	}
-
-	return w;
+	return DF.clipWeights( mean, basis, K, F, s, first, count, form );
 
 }
 
@@ -701,6 +686,23 @@ export class GLTFMorphPCACompression {
 		const bufferLength = ( b ) => this._bufferLength( b );
 		if ( validate ) R.checkContainer( json, bufferLength( 0 ) );
 		const exts = indices.map( ( i ) => R.parseExtension( json, i ) );
+		// Spec section 8.1 step 1: streamFeatures, from the JSON alone, before any section is
+		// fetched. A name this version does not define is refused; a known feature the decoder
+		// lacks (decoder.features, when it lists them) refuses the stream: the fallback is then
+		// used, or, with the extension required, the file is refused.
+		const supported = Array.isArray( decoder.features ) ? decoder.features : R.STREAM_FEATURES;
+		for ( const x of exts ) {
+
+			const lacking = R.checkStreamFeatureNames( x, supported );
+			if ( lacking.length === 0 ) continue;
+			const message = `the stream needs the bitstream feature${lacking.length > 1 ? 's' : ''} ${lacking.join( ', ' )}, which the decoder lacks`;
+			if ( required ) throw ruleError( CODES.STREAM_FEATURES_MISMATCH, `${x.ptr}/streamFeatures`, message + ' (the extension is required: no fallback)' );
+			this.unsupported = `${x.ptr}/streamFeatures: ${message}`;
+			this._complete.resolve();
+			return;
+
+		}
+
 		if ( validate ) R.checkDeclared( json, exts );
 		for ( const x of exts ) R.checkSections( json, x, bufferLength );
 		if ( validate ) R.checkCoreData( json, bufferLength, new Set( exts.flatMap( ( x ) => x.views ) ) );
@@ -712,6 +714,7 @@ export class GLTFMorphPCACompression {
 
 			R.checkPrimitives( json, x );
 			R.checkClips( json, x );
+			R.checkNotSparse( json, x );
 
 		}
 
@@ -721,6 +724,8 @@ export class GLTFMorphPCACompression {
 			if ( validate ) R.checkFallbackDeclared( json, x );
 
 		}
+
+		this.fallbackMarkers = R.checkFallbackMarkers( json, exts );
 
 		this.active = true;
 		for ( const x of exts ) {
@@ -801,7 +806,7 @@ export class GLTFMorphPCACompression {
 
 			const [ basis, attribute ] = await Promise.all( [ state.basisPromise, parser.getDependency( 'accessor', clip.output ) ] );
 			const x = state.x;
-			const w = clipWeights( basis.mean, basis.basis, x.K, x.F, basis.step, clip.firstFrame, clip.frameCount );
+			const w = DF.clipWeights( basis.mean, basis.basis, x.K, x.F, basis.step, clip.firstFrame, clip.frameCount, x.form );
 			const array = attribute.array;
 			if ( this.options.validate && this.parser.json.accessors[ clip.output ].bufferView !== undefined ) {
 
@@ -914,7 +919,10 @@ export class GLTFMorphPCACompression {
 			}
 
 			const deferred = lo < hi ? [ lo, hi ] : null;
-			this.streams.set( b, new StreamedBuffer( url, start, def.byteLength, this._signal, fetchImpl, deferred ) );
+			// Without validate the fallback data is never read: stop at the buffer's marker.
+			const marker = this.options.validate ? undefined : this.fallbackMarkers.get( b );
+			const limit = marker !== undefined && marker >= hi ? marker : def.byteLength;
+			this.streams.set( b, new StreamedBuffer( url, start, def.byteLength, this._signal, fetchImpl, deferred, limit ) );
 
 		}
 
@@ -991,6 +999,7 @@ export class GLTFMorphPCACompression {
 		}
 
 		R.checkHeader( json, x, info, triangles ? triangles.length / 3 : 0 );
+		R.checkStreamFeatures( x, info );
 		let stream;
 		try {
 
@@ -1088,6 +1097,8 @@ export class GLTFMorphPCACompression {
 		const q = stream.getQuantized();
 		st.q = new Float32Array( q ); // |q| < 2^24 (A.9): exact in f32
 		st.p0 = evaluateFrame0( mean, basis, q, x.V, x.K, x.F, step );
+		// The base POSITION of section 2: frame 0 + c (frame 0 itself in the earlier form).
+		st.base = x.form.legacy ? st.p0 : evaluateFrame0( mean, basis, q, x.V, x.K, x.F, step, x.form.offset );
 		st.codecPositions = null;
 		st.codecInfluences = null;
 		st.restSmooth = null;
@@ -1197,6 +1208,8 @@ export class GLTFMorphPCACompression {
 		if ( object.userData.__morphpackShader === ps ) return;
 		const { S, width, texture } = ps.shader;
 		const K = ps.mesh.x.K;
+		// The weights of section 2 times the targets' scales: q 2^e per basis target, D per mean target.
+		const bs = ps.mesh.x.form.basisScale, D = ps.mesh.x.form.scale;
 		const weights = new Float32Array( 4 * ( 3 * S + 1 ) );
 		const uniforms = { mpCoefficients: { value: texture }, mpWeights: { value: weights } };
 		const declarations = `
@@ -1245,13 +1258,13 @@ vec3 mpOffset() {
 			for ( let k = 0; k < K; k ++ ) {
 
 				const j = 4 * ( k >> 2 ) + ( k & 3 );
-				weights[ j ] = w[ 3 * k ];
-				weights[ 4 * S + j ] = w[ 3 * k + 1 ];
-				weights[ 8 * S + j ] = w[ 3 * k + 2 ];
+				weights[ j ] = w[ 3 * k ] * bs[ 0 ];
+				weights[ 4 * S + j ] = w[ 3 * k + 1 ] * bs[ 1 ];
+				weights[ 8 * S + j ] = w[ 3 * k + 2 ] * bs[ 2 ];
 
 			}
 
-			weights[ 12 * S ] = w[ 3 * K ]; weights[ 12 * S + 1 ] = w[ 3 * K + 1 ]; weights[ 12 * S + 2 ] = w[ 3 * K + 2 ];
+			weights[ 12 * S ] = w[ 3 * K ] * D[ 0 ]; weights[ 12 * S + 1 ] = w[ 3 * K + 1 ] * D[ 1 ]; weights[ 12 * S + 2 ] = w[ 3 * K + 2 ] * D[ 2 ];
 			return previous.apply( this, args );
 
 		};
@@ -1284,9 +1297,9 @@ vec3 mpOffset() {
 		for ( let i = 0; i < N; i ++ ) {
 
 			const c = 3 * map[ i ];
-			pos.array[ 3 * i ] = st.p0[ c ];
-			pos.array[ 3 * i + 1 ] = st.p0[ c + 1 ];
-			pos.array[ 3 * i + 2 ] = st.p0[ c + 2 ];
+			pos.array[ 3 * i ] = st.base[ c ];
+			pos.array[ 3 * i + 1 ] = st.base[ c + 1 ];
+			pos.array[ 3 * i + 2 ] = st.base[ c + 2 ];
 
 		}
 
@@ -1300,8 +1313,13 @@ vec3 mpOffset() {
 				const k = Math.floor( t / 3 ), axis = t % 3;
 				// The other two axes stay 0 after the first fill (refinements change q only).
 				if ( ! ps.filledOnce ) arr.fill( 0 );
-				if ( k < K ) for ( let i = 0; i < N; i ++ ) arr[ 3 * i + axis ] = q[ map[ i ] * K + k ];
-				else for ( let i = 0; i < N; i ++ ) arr[ 3 * i + axis ] = 1;
+				// Section 2: q * 2^e_axis (exact), the mean targets D_axis.
+				if ( k < K ) {
+
+					const f = x.form.basisScale[ axis ];
+					for ( let i = 0; i < N; i ++ ) arr[ 3 * i + axis ] = q[ map[ i ] * K + k ] * f;
+
+				} else for ( let i = 0; i < N; i ++ ) arr[ 3 * i + axis ] = x.form.scale[ axis ];
 
 				targets[ t ].needsUpdate = true;
 
@@ -1410,12 +1428,14 @@ vec3 mpOffset() {
 
 	}
 
-	// R22 and R23 on the data three.js loaded from the file (validate mode), before it is replaced.
+	// R22, R23 and R29 on the data three.js loaded from the file (validate mode), before it is
+	// replaced: the decoded form of section 2 with the file's decodedForm (targets q 2^e and D).
 	_validateData( st, ps, primDef, geometry ) {
 
 		const json = this.parser.json;
 		const x = st.x;
 		const K = x.K;
+		const form = x.form;
 		const map = ps.map;
 		const N = map.length;
 		const lo = [ Infinity, Infinity, Infinity ], hi = [ - Infinity, - Infinity, - Infinity ];
@@ -1432,14 +1452,14 @@ vec3 mpOffset() {
 		const targets = primDef.targets;
 		for ( let t = 0; t < targets.length; t ++ ) {
 
-			const k = Math.floor( t / 3 ), axis = t % 3;
+			const axis = t % 3;
 			const tlo = [ 0, 0, 0 ], thi = [ 0, 0, 0 ];
 			if ( N ) {
 
 				let a = Infinity, b = - Infinity;
 				for ( let i = 0; i < N; i ++ ) {
 
-					const v = k < K ? st.q[ map[ i ] * K + k ] : 1;
+					const v = DF.targetValue( st.q, map[ i ] * K, K, t, form );
 					a = Math.min( a, v ); b = Math.max( b, v );
 
 				}
@@ -1448,6 +1468,15 @@ vec3 mpOffset() {
 				R.checkMinMax( json, targets[ t ].POSITION, `target ${t} POSITION accessors[${targets[ t ].POSITION}]`, tlo, thi, true, 0 );
 
 			}
+
+		}
+
+		// R29: the box engines derive from min/max, and animatedMin / animatedMax.
+		if ( N && ! form.legacy ) {
+
+			const { mean, basis, step } = st.basis;
+			const b = frameBox( mean, basis, st.q, K, x.F, step, uniqueVertices( map, x.V ) );
+			R.checkDerivedBounds( json, x, ps.index, b.min, b.max );
 
 		}
 
@@ -1474,10 +1503,10 @@ vec3 mpOffset() {
 			const ai = targets[ t ].POSITION;
 			if ( json.accessors[ ai ].bufferView === undefined || ! morph[ t ] ) continue;
 			const arr = morph[ t ].array;
-			const k = Math.floor( t / 3 ), axis = t % 3;
+			const axis = t % 3;
 			for ( let i = 0; i < N; i ++ ) for ( let a = 0; a < 3; a ++ ) {
 
-				const want = a !== axis ? 0 : k < K ? st.q[ map[ i ] * K + k ] : 1;
+				const want = a !== axis ? 0 : DF.targetValue( st.q, map[ i ] * K, K, t, form );
 				if ( Math.fround( arr[ 3 * i + a ] ) !== Math.fround( want ) ) {
 
 					R.failFallback( ai, `target ${t} POSITION accessors[${ai}]: vertex ${i} axis ${a} is ${arr[ 3 * i + a ]}, the decoded form is ${want}` );
@@ -1595,13 +1624,28 @@ function lazyBounds( geometry, compute ) {
 
 }
 
+// Axis a of the base POSITION of codec vertex c (section 2: frame 0 + c_a), in f64.
 function baseValue( st, c, a ) {
 
 	const x = st.x;
 	const { mean, basis, step } = st.basis;
-	let p = 0;
-	for ( let k = 0; k < x.K; k ++ ) p += st.q[ c * x.K + k ] * step * basis[ k * 3 * x.F + a * x.F ];
-	return mean[ a * x.F ] + p;
+	return DF.baseValue( mean, basis, st.q, x.K, x.F, step, c, a, x.form );
+
+}
+
+// The distinct codec vertices of a vertex map, in first-use order.
+function uniqueVertices( map, V ) {
+
+	const seen = new Uint8Array( V );
+	const verts = [];
+	for ( let i = 0; i < map.length; i ++ ) if ( ! seen[ map[ i ] ] ) {
+
+		seen[ map[ i ] ] = 1;
+		verts.push( map[ i ] );
+
+	}
+
+	return Uint32Array.from( verts );
 
 }
 
@@ -1628,12 +1672,13 @@ function updatePrimitive( ps, object ) {
 
 		cp = st.codecPositions || ( st.codecPositions = new Float32Array( 3 * V ) );
 		st.codecInfluences = Float64Array.from( w.slice( 0, T ) );
-		const q = st.q, p0 = st.p0;
-		const wm0 = w[ 3 * K ], wm1 = w[ 3 * K + 1 ], wm2 = w[ 3 * K + 2 ];
+		// base + sum of weight * target (section 2): targets q 2^e and D.
+		const q = st.q, p0 = st.base, bs = x.form.basisScale, D = x.form.scale;
+		const wm0 = w[ 3 * K ] * D[ 0 ], wm1 = w[ 3 * K + 1 ] * D[ 1 ], wm2 = w[ 3 * K + 2 ] * D[ 2 ];
 		const wx = new Float64Array( K ), wy = new Float64Array( K ), wz = new Float64Array( K );
 		for ( let k = 0; k < K; k ++ ) {
 
-			wx[ k ] = w[ 3 * k ]; wy[ k ] = w[ 3 * k + 1 ]; wz[ k ] = w[ 3 * k + 2 ];
+			wx[ k ] = w[ 3 * k ] * bs[ 0 ]; wy[ k ] = w[ 3 * k + 1 ] * bs[ 1 ]; wz[ k ] = w[ 3 * k + 2 ] * bs[ 2 ];
 
 		}
 
