@@ -45,13 +45,15 @@ function unpack(file, level, dir) {
   return parseGltf(readFileSync(out));
 }
 
-// The native q of one stream from unpack's decoded form: q[v*K + k] for every codec vertex that
-// a glTF vertex maps to (`seen`); glTF vertices welded to one codec vertex must agree.
-function nativeQuantized(unpacked, stream, K, V) {
+// Compares the wasm decoder's q with unpack's decoded form of the same stream. Target 3k + a
+// holds q_vk * 2^e_a on axis a and 0 elsewhere (spec section 2; e_a = 0 in the earlier form);
+// unpack writes no extension, so e_a is taken from the first non-zero pair and then every value
+// of every target of that axis must be exactly q * 2^e_a. Returns which codec vertices a glTF
+// vertex maps to (`seen`), so the caller can check that every one was compared.
+function compareQuantized(unpacked, stream, K, V, got, label) {
   const mesh = unpacked.json.meshes[stream.mesh];
-  const q = new Int32Array(V * K);
   const seen = new Uint8Array(V);
-  const filled = new Uint8Array(V * K);
+  const scale = [0, 0, 0];
   mesh.primitives.forEach((prim, i) => {
     assert.equal(prim.targets.length, 3 * K + 3, `primitive ${i}: 3K + 3 targets`);
     const map = stream.vertexMaps[i];
@@ -59,22 +61,23 @@ function nativeQuantized(unpacked, stream, K, V) {
       for (let a = 0; a < 3; a++) {
         const t = readAccessor(unpacked, prim.targets[3 * k + a].POSITION);
         for (let j = 0; j < map.length; j++) {
-          const v = map[j], value = t[3 * j + a];
+          const v = map[j], value = t[3 * j + a], q = got[v * K + k];
           for (let b = 0; b < 3; b++) if (b !== a) assert.equal(t[3 * j + b], 0);
-          if (filled[v * K + k]) {
-            // Another axis, or another glTF vertex welded to the same codec vertex.
-            if (value !== q[v * K + k]) assert.fail(`target ${3 * k + a} vertex ${j} (codec ${v}): ${value} != ${q[v * K + k]}`);
-          } else {
-            assert.ok(Number.isInteger(value), `target ${3 * k + a} vertex ${j}: ${value} is not an integer`);
-            q[v * K + k] = value;
-            filled[v * K + k] = 1;
+          if (!scale[a] && q !== 0) {
+            scale[a] = value / q;
+            const e = Math.log2(Math.abs(scale[a]));
+            assert.ok(scale[a] > 0 && Number.isInteger(e), `${label}: axis ${a}: target/q = ${scale[a]} is not a power of two`);
+          }
+          const want = q * (scale[a] || 1);
+          if (value !== want && !(q === 0 && value === 0)) {
+            assert.fail(`${label}: target ${3 * k + a} vertex ${j} (codec ${v}): ${value}, the wasm decoder's q ${q} gives ${want}`);
           }
         }
       }
     }
     for (const v of map) seen[v] = 1;
   });
-  return { q, seen };
+  return seen;
 }
 
 for (const c of corpus.filter((x) => x.valid)) {
@@ -99,25 +102,25 @@ for (const c of corpus.filter((x) => x.valid)) {
             if (i + 1 < first) continue;
             const L = i + 1 - first;
             assert.equal(s.levelsRefined, L);
-            const { q, seen } = nativeQuantized(unpacked[Math.min(L, levelCount)], st, K, V);
             const got = s.getQuantized();
+            const seen = compareQuantized(unpacked[Math.min(L, levelCount)], st, K, V, got, `mesh ${st.mesh} level ${L}`);
             let covered = 0;
-            for (let v = 0; v < V; v++) {
-              if (!seen[v]) continue;
-              covered++;
-              for (let k = 0; k < K; k++) {
-                if (got[v * K + k] !== q[v * K + k]) {
-                  assert.fail(`mesh ${st.mesh} level ${L}: q[${v}][${k}] = ${got[v * K + k]}, native ${q[v * K + k]}`);
-                }
-              }
-            }
+            for (let v = 0; v < V; v++) covered += seen[v];
             assert.equal(covered, V, 'every codec vertex is compared');
           }
-          // Base positions: decoded frame 0 within 2^-16 (1 + M) (spec section 10).
+          // The rest pose (base POSITION plus the rest weights times the targets: frame 0 + c
+          // moved back by the mean targets, spec section 2) is the decoded frame 0 within
+          // 2^-16 (1 + M) (spec section 10).
           const frame0 = s.getPositions(0);
           const mesh = unpacked[levelCount].json.meshes[st.mesh];
+          const rest = mesh.weights || [];
           mesh.primitives.forEach((prim, i) => {
-            const p = readAccessor(unpacked[levelCount], prim.attributes.POSITION);
+            const p = Float64Array.from(readAccessor(unpacked[levelCount], prim.attributes.POSITION));
+            prim.targets.forEach((target, t) => {
+              if (!rest[t]) return;
+              const d = readAccessor(unpacked[levelCount], target.POSITION);
+              for (let x = 0; x < p.length; x++) p[x] += rest[t] * d[x];
+            });
             const map = st.vertexMaps[i];
             let M = 0;
             for (const x of p) M = Math.max(M, Math.abs(x));
