@@ -354,26 +354,24 @@ export class MorphpackStream {
   getCoefficients() {
     this._x();
     const n = this.info.vertexCount * this.info.basisCount;
-    return guarded((x) => {
-      const p = malloc(x, 4 * n);
-      try {
-        this._check(x.mpk_decoder_get_coefficients(this._ptr, p, this.info.basisCount), 'COARSE');
-        return new Float32Array(x.memory.buffer, p, n).slice();
-      } finally {
-        x.free(p);
-      }
-    });
+    return this._copyOut(Float32Array, n, (x, p) => x.mpk_decoder_get_coefficients(this._ptr, p, this.info.basisCount));
   }
 
   /** Int32Array(V*K), the quantized coefficients (bit-exact across decoders). */
   getQuantized() {
     this._x();
     const n = this.info.vertexCount * this.info.basisCount;
+    return this._copyOut(Int32Array, n, (x, p) => x.mpk_decoder_get_quantized(this._ptr, p, n));
+  }
+
+  // n 4-byte values written by `call(exports, pointer)` into wasm memory, copied out; the
+  // memory is freed whatever happens. Both queries are valid from COARSE on.
+  _copyOut(Type, n, call) {
     return guarded((x) => {
       const p = malloc(x, 4 * n);
       try {
-        this._check(x.mpk_decoder_get_quantized(this._ptr, p, n), 'COARSE');
-        return new Int32Array(x.memory.buffer, p, n).slice();
+        this._check(call(x, p), 'COARSE');
+        return new Type(x.memory.buffer, p, n).slice();
       } finally {
         x.free(p);
       }
