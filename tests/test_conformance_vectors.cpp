@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -224,6 +223,36 @@ TEST(ConformanceVectors, EveryInvalidVectorIsRejectedWhereAndHowTheManifestSays)
   }
 }
 
+// The rule ids the spec writes in bold: **A.<section>-<n>[a]** and **C-<n>**. Scanned by hand:
+// GCC 12's <regex> trips -Werror=maybe-uninitialized in the sanitizer build.
+static std::vector<std::string> BoldRuleIds(const std::string& text) {
+  std::vector<std::string> ids;
+  auto digits = [&](size_t& i) {
+    const size_t start = i;
+    while (i < text.size() && text[i] >= '0' && text[i] <= '9') i++;
+    return i > start;
+  };
+  for (size_t at = text.find("**"); at != std::string::npos; at = text.find("**", at + 2)) {
+    size_t i = at + 2;
+    if (text.compare(i, 2, "A.") == 0) {
+      i += 2;
+      if (!digits(i) || i >= text.size() || text[i] != '-') continue;
+      i++;
+      if (!digits(i)) continue;
+      if (i < text.size() && text[i] == 'a') i++;
+    } else if (text.compare(i, 2, "C-") == 0) {
+      i += 2;
+      if (!digits(i)) continue;
+    } else {
+      continue;
+    }
+    if (text.compare(i, 2, "**") != 0) continue;
+    ids.push_back(text.substr(at + 2, i - at - 2));
+    at = i;  // the closing ** is not the next opening one
+  }
+  return ids;
+}
+
 TEST(ConformanceVectors, EveryRuleOfTheSpecHasAnInvalidVectorOrAReason) {
   const Json m = ReadJson(kDir + "manifests/invalid.json");
   std::set<std::string> covered;
@@ -237,13 +266,12 @@ TEST(ConformanceVectors, EveryRuleOfTheSpecHasAnInvalidVectorOrAReason) {
     if (rule.find(' ') == std::string::npos) covered.insert(rule);  // the whole rule
   }
   size_t rules = 0;
-  const std::regex id(R"(\*\*((A\.[0-9]+-[0-9]+a?)|(C-[0-9]+))\*\*)");
   for (const char* doc : {"spec/bitstream.md", "spec/connectivity.md"}) {
     const std::string text = ReadText(std::string(MORPHPACK_SOURCE_DIR) + "/" + doc);
     ASSERT_FALSE(text.empty()) << doc;
-    for (std::sregex_iterator it(text.begin(), text.end(), id), end; it != end; ++it) {
+    for (const std::string& rule : BoldRuleIds(text)) {
       rules++;
-      EXPECT_TRUE(covered.count((*it)[1].str())) << doc << ": rule " << (*it)[1].str() << " has no invalid vector";
+      EXPECT_TRUE(covered.count(rule)) << doc << ": rule " << rule << " has no invalid vector";
     }
   }
   EXPECT_GE(rules, 60u) << "the rule ids were not found in the spec";
