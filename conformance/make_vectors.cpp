@@ -22,6 +22,7 @@
 //
 // The first eight vectors pin bitstream versions 1.0, 1.1 and 1.2: they must come out byte
 // for byte the same (conformance/README.md says how that is checked).
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -668,6 +669,8 @@ int main(int argc, char** argv) {
       [&](Parts* p) { p->sections[aL][1] = 1; FixCrc(&p->sections[aL]); });
   add("A.2-3-basis-index", "A.2-3", MPK_ERROR_CORRUPT, A, "the BASIS section's index byte set to 1",
       [&](Parts* p) { p->sections[aB][1] = 1; FixCrc(&p->sections[aB]); });
+  add("A.2-3-header-index", "A.2-3", MPK_ERROR_CORRUPT, A, "the HEADER section's index byte set to 1",
+      [&](Parts* p) { p->sections[0][1] = 1; FixCrc(&p->sections[0]); });
   add("A.2-3-connectivity-index", "A.2-3", MPK_ERROR_CORRUPT, C, "the CONNECTIVITY section's index byte set to 1",
       [&](Parts* p) { p->sections[cX][1] = 1; FixCrc(&p->sections[cX]); });
   add("A.2-4-missing-level", "A.2-4", MPK_ERROR_TRUNCATED, A,
@@ -712,7 +715,7 @@ int main(int argc, char** argv) {
               [&](std::vector<uint8_t>* pl) { put32(pl, 8, (1u << 24) + 1); });
   header_edit("A.3-7-triangle-count", "A.3-7", MPK_ERROR_LIMIT, "triangleCount 2^25 + 1",
               [&](std::vector<uint8_t>* pl) { put32(pl, 12, (1u << 25) + 1); });
-  header_edit("A.3-7-frame-count-0", "A.3-7", MPK_ERROR_LIMIT, "frameCount 0",
+  header_edit("A.3-14-frame-count-0", "A.3-14", MPK_ERROR_CORRUPT, "frameCount 0",
               [&](std::vector<uint8_t>* pl) { put32(pl, 16, 0); });
   header_edit("A.3-7-frame-count", "A.3-7", MPK_ERROR_LIMIT, "frameCount 2^16 + 1",
               [&](std::vector<uint8_t>* pl) { put32(pl, 16, (1u << 16) + 1); });
@@ -746,9 +749,14 @@ int main(int argc, char** argv) {
               });
 
   // A.4 range decoder (on the GROUPING payload of A).
-  add("A.4-1-first-byte", "A.4-1", MPK_ERROR_TRUNCATED, A, "the first byte of the GROUPING payload set to 1",
+  add("A.4-1-first-byte", "A.4-1", MPK_ERROR_CORRUPT, A, "the first byte of the GROUPING payload set to 1",
       [&](Parts* p) { SetPayloadByte(p, aG, 0, 1); });
-  add("A.4-2-initial-code", "A.4-2", MPK_ERROR_TRUNCATED, A,
+  // Both flags of A.4.1: a non-zero first byte in a payload too short to initialise. The
+  // read past the end decides the code (MPK_ERROR_TRUNCATED), the first failure the rule.
+  add("A.4-1-first-byte-and-short", "A.4-1", MPK_ERROR_TRUNCATED, A,
+      "the GROUPING payload replaced by the 3 bytes 01 00 00: A.4-1 and a read past the end (A.4-3) in init",
+      [&](Parts* p) { ReplacePayload(p, aG, {1, 0, 0}); });
+  add("A.4-2-initial-code", "A.4-2", MPK_ERROR_CORRUPT, A,
       "the GROUPING payload's bytes 1 .. 4 set to FF: code = 0xFFFFFFFF after initialisation",
       [&](Parts* p) { for (size_t i = 1; i <= 4; ++i) p->sections[aG][2 + i] = 0xFF; FixCrc(&p->sections[aG]); });
   add("A.4-3-grouping-cut", "A.4-3", MPK_ERROR_TRUNCATED, A, "the last byte of the GROUPING payload removed",
@@ -788,6 +796,18 @@ int main(int argc, char** argv) {
       [&](Parts* p) { SetPayloadF32(p, aB, 5, INFINITY); });
   add("A.5-3-order-3", "A.5-3", MPK_ERROR_CORRUPT, A, "predictor order of basis vector 0 (i = 1) set to 3",
       [&](Parts* p) { SetPayloadByte(p, aB, 9, 3); });
+  // A.5-5: the values part is unchanged (its contexts do not depend on the steps), so it
+  // decodes as before; a value of magnitude >= 2 times the largest binary32 rounds to infinity.
+  add("A.5-5-mean-infinite", "A.5-5", MPK_ERROR_CORRUPT, A,
+      "step of the mean (i = 0) set to the largest finite binary32: its values of magnitude >= 2 dequantize to infinity",
+      [&](Parts* p) { SetPayloadF32(p, aB, 0, FLT_MAX); });
+  add("A.5-5-basis-infinite", "A.5-5", MPK_ERROR_CORRUPT, A,
+      "step of basis vector 0 (i = 1) set to the largest finite binary32: its values of magnitude >= 2 dequantize to "
+      "infinity",
+      [&](Parts* p) { SetPayloadF32(p, aB, 5, FLT_MAX); });
+  add("A.5-5-static-basis-infinite", "A.5-5", MPK_ERROR_CORRUPT, S,
+      "static tables: step of basis vector 0 (i = 1) set to the largest finite binary32 (checked after A.16-6, A.16-7)",
+      [&](Parts* p) { SetPayloadF32(p, sB, 5, FLT_MAX); });
   {
     // A.5-4 and A.8-1 are written with the stream writer: the soup plan with one value out of
     // range; everything else as in the valid vector written from the same plan.

@@ -147,6 +147,7 @@ class RangeDecoder {
     this.range = 0xffffffff;
     this.code = 0;
     this.failRule = null; // the rule of the first failure (A.4-1, A.4-2, A.4-3)
+    this.truncated = false; // A.4-3 happened: the code of any failure is TRUNCATED (A.4.1)
     if (this.nextByte() !== 0) this.setFailed('A.4-1');
     for (let i = 0; i < 4; i++) this.code = ((this.code << 8) | this.nextByte()) >>> 0;
     if (this.code === 0xffffffff) this.setFailed('A.4-2');
@@ -162,6 +163,7 @@ class RangeDecoder {
 
   nextByte() {
     if (this.pos < this.data.length) return this.data[this.pos++];
+    this.truncated = true;
     this.setFailed('A.4-3');
     return 0;
   }
@@ -224,7 +226,7 @@ class RangeDecoder {
       while (this.bit(models, ctx + 16 + e) === 1) {
         e++;
         if (e > 27) {
-          fail('A.4-5', this.failed ? TRUNCATED : CORRUPT, `${this.section}: integer escape prefix of 28 ones`);
+          fail('A.4-5', this.truncated ? TRUNCATED : CORRUPT, `${this.section}: integer escape prefix of 28 ones`);
         }
       }
       const rest = 2 ** e + this.direct(e);
@@ -235,7 +237,10 @@ class RangeDecoder {
   }
 
   check() {
-    if (this.failed) fail(this.failRule, TRUNCATED, `${this.section}: range decoder failed (${this.failRule})`);
+    // A.4.1: TRUNCATED once a byte was read past the end, CORRUPT for A.4-1 / A.4-2 alone.
+    if (this.failed) {
+      fail(this.failRule, this.truncated ? TRUNCATED : CORRUPT, `${this.section}: range decoder failed (${this.failRule})`);
+    }
   }
 
   // A.4-4: exact consumption after the last symbol.
@@ -377,9 +382,9 @@ class StaticDecoder {
 // HEADER (A.3).
 
 export function readHeader(section) {
-  const { type, payload } = unframe(section);
+  const { type, index, payload } = unframe(section);
   if (type !== SECTION.HEADER) fail('A.2-1', ORDER, `the first section has type ${type} (${SECTION_NAME[type]}), not HEADER`);
-  // The index byte is not checked (A.2.1, open issue).
+  if (index !== 0) fail('A.2-3', CORRUPT, `HEADER section with index ${index}`);
   const p = payload;
   if (p.length < 4) fail('A.3-1', TRUNCATED, `HEADER payload of ${p.length} bytes`);
   if (p[0] !== 0x4d || p[1] !== 0x50 || p[2] !== 0x4b || p[3] !== 0x1a) fail('A.3-2', MAGIC, 'HEADER magic is not 4D 50 4B 1A');
@@ -400,7 +405,10 @@ export function readHeader(section) {
   if (h.flags & ~3 || h.reserved !== 0) fail('A.3-5', CORRUPT, `flags 0x${h.flags.toString(16)}, reserved ${h.reserved}`);
   const V = h.vertexCount, T = h.triangleCount, F = h.frameCount, K = h.basisCount, n = h.levelCount;
   if (V === 0) fail('A.3-6', CORRUPT, 'vertexCount is 0');
-  if (V > 2 ** 24 || T > 2 ** 25 || F === 0 || F > 2 ** 16) fail('A.3-7', LIMIT, `V ${V}, T ${T}, F ${F}`);
+  // A.3-7 and A.3-14 in the order A.3 gives: the bound on V, F = 0, the bounds on T and F.
+  if (V > 2 ** 24) fail('A.3-7', LIMIT, `vertexCount ${V} above 2^24`);
+  if (F === 0) fail('A.3-14', CORRUPT, 'frameCount is 0');
+  if (T > 2 ** 25 || F > 2 ** 16) fail('A.3-7', LIMIT, `T ${T}, F ${F}`);
   if (K > 1024 || K > 3 * F || K * 3 * F > 2 ** 24 || K * V > 2 ** 28) fail('A.3-8', LIMIT, `K ${K} with V ${V}, F ${F}`);
   if (n > 32) fail('A.3-9', LIMIT, `levelCount ${n}`);
   if (!isPositiveFiniteBits(h.stepBits)) fail('A.3-10', CORRUPT, `step ${f32FromBits(h.stepBits)}`);
@@ -640,6 +648,10 @@ function decodeBasis(payload, h) {
   // A.5.3: one rounding of the exact binary64 product.
   const deq = new Float32Array((K + 1) * F3);
   for (let i = 0; i <= K; i++) for (let j = 0; j < F3; j++) deq[i * F3 + j] = values[i * F3 + j] * steps[i];
+  // A.5-5: a product beyond the binary32 range rounds to an infinity.
+  for (let j = 0; j < deq.length; j++) {
+    if (!Number.isFinite(deq[j])) fail('A.5-5', CORRUPT, `BASIS: dequantized value ${j % F3} of vector ${Math.floor(j / F3)} is ${deq[j]}`);
+  }
   return { steps, stepBits, orders, values, mean: deq.subarray(0, F3), basis: deq.subarray(F3) };
 }
 

@@ -72,7 +72,8 @@ test('HEADER rules: each edit behind a recomputed CRC gives its rule', () => {
   assertRejects(() => readHeader(edit(8, 4)), 'A.3-5', 'flag bit 2');
   assertRejects(() => readHeader(edit(25, 1)), 'A.3-5', 'reserved');
   assertRejects(() => readHeader(edit(10, 0)), 'A.3-6', 'V = 0');
-  assertRejects(() => readHeader(edit(18, 0)), 'A.3-7', 'F = 0');
+  assertRejects(() => readHeader(edit(18, 0)), 'A.3-14', 'F = 0');
+  assertRejects(() => readHeader(edit(1, 1)), 'A.2-3', 'HEADER index 1');
   assertRejects(() => readHeader(edit(22, 7)), 'A.3-8', 'K > 3F');
   assertRejects(() => readHeader(edit(24, 33)), 'A.3-9', 'n = 33');
   assertRejects(() => readHeader(edit(29, 0xff).map((x, i) => x)), 'A.3-10', 'negative step');
