@@ -1199,8 +1199,10 @@ void Validator::CheckStream(Ext* x) {
   field("basisCount", x->K, info.basis_count, "K");
   field("levelCount", x->n, info.level_count, "n");
   Checked("R8");
-  const double step32 = double(float(x->step)), header_step = double(info.coefficient_step);
-  if (!(std::fabs(step32 - header_step) <= 1e-6 * std::fabs(header_step)))
+  // R8: the JSON number read as float32 equals the HEADER's float32 bit for bit (a writer
+  // prints 9 significant digits or the binary64 of the float32, which always read back).
+  const double header_step = double(info.coefficient_step);
+  if (!(float(x->step) == info.coefficient_step))
     Add("STEP_MISMATCH", x->ptr + "/quantizationStep",
         "quantizationStep " + Num(x->step) + " differs from the HEADER's step " + Num(header_step));
   // R25: sections.connectivity and the HEADER's connectivity flag (A.3, A.15) agree.

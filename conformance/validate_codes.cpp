@@ -28,8 +28,7 @@ const std::vector<CodeInfo>& Codes() {
       {"HEADER_MISMATCH", kError, "R7",
        "vertexCount, frameCount, basisCount or levelCount differs from the stream HEADER."},
       {"STEP_MISMATCH", kError, "R8",
-       "quantizationStep, rounded to f32, differs from the HEADER's step (relative tolerance "
-       "1e-6)."},
+       "quantizationStep, read as float32 (rounded to nearest), differs from the HEADER's step."},
       {"PRIMITIVE_COUNT_MISMATCH", kError, "R9",
        "The extension's primitives array and mesh.primitives have different lengths."},
       {"PRIMITIVE_MODE_NOT_TRIANGLES", kError, "R10",

@@ -6,7 +6,7 @@
 //   claims, measured again from its bytes;
 // - every invalid vector: the result code of manifests/invalid.json from mpk_decode_container and from
 //   a section-by-section replay, which must stop at the stage, section and message recorded;
-// - every numbered rule of spec/bitstream.md and spec/connectivity.md has an invalid vector
+// - every numbered rule of spec/bitstream.md (A.x-y, and C-n of A.15.6) has an invalid vector
 //   or a reason why no stream reaches it.
 #include <gtest/gtest.h>
 
@@ -266,7 +266,8 @@ TEST(ConformanceVectors, EveryRuleOfTheSpecHasAnInvalidVectorOrAReason) {
     if (rule.find(' ') == std::string::npos) covered.insert(rule);  // the whole rule
   }
   size_t rules = 0;
-  for (const char* doc : {"spec/bitstream.md", "spec/connectivity.md"}) {
+  // spec/connectivity.md was merged into the bitstream appendix (A.15), C-n ids included.
+  for (const char* doc : {"spec/bitstream.md"}) {
     const std::string text = ReadText(std::string(MORPHPACK_SOURCE_DIR) + "/" + doc);
     ASSERT_FALSE(text.empty()) << doc;
     for (const std::string& rule : BoldRuleIds(text)) {
