@@ -771,6 +771,14 @@ void Validator::CheckPrimitives(Ext* x) {
           "POSITION accessors[" + Str(pos) + "] is not VEC3 FLOAT");
       layout = false;
     }
+    // R14 (spec section 12): Draco would supply POSITION and the indices in its own vertex
+    // order, without morph targets; the decoded form needs both in the glTF order.
+    if (Get(Get(prim, "extensions"), "KHR_draco_mesh_compression")) {
+      Add("TARGET_LAYOUT_INVALID", pp + "/extensions/KHR_draco_mesh_compression",
+          "a primitive of a compressed mesh has KHR_draco_mesh_compression (Draco supplies POSITION in its own "
+          "vertex order and no morph targets)");
+      layout = false;
+    }
     if (n_p > kMaxElements) {
       DataError("/accessors/" + Str(pos), "POSITION count " + Str(n_p) + " is too large to check");
       ok = layout = false;
@@ -1063,6 +1071,28 @@ void Validator::CheckChannelsAndWeights(const Ext& x) {
     for (size_t ch = 0; channels && channels->is_array() && ch < channels->size(); ++ch) {
       const J* cj = &(*channels)[ch];
       const J* target = Get(cj, "target");
+      // R19 (spec section 12): a KHR_animation_pointer channel must not drive the weights of
+      // this mesh or of a node that instantiates it; only the clips do.
+      const J* pointer = Get(Get(Get(target, "extensions"), "KHR_animation_pointer"), "pointer");
+      if (pointer && pointer->is_string()) {
+        const std::string ptr = pointer->get<std::string>();
+        auto names_weights = [&](const std::string& prefix) {
+          return ptr.compare(0, prefix.size(), prefix) == 0 &&
+                 (ptr.size() == prefix.size() || ptr[prefix.size()] == '/');
+        };
+        bool hit = names_weights("/meshes/" + Str(x.mesh) + "/weights");
+        for (size_t nd = 0; !hit && nd < ArraySize(root_, "nodes"); ++nd) {
+          int64_t nm = -1;
+          if (IsInt(Get(Elem(root_, "nodes", int64_t(nd)), "mesh"), &nm) && nm == x.mesh)
+            hit = names_weights("/nodes/" + Str(int64_t(nd)) + "/weights");
+        }
+        if (hit) {
+          Checked("R19");
+          Add("WEIGHTS_CHANNEL_UNLISTED", "/animations/" + Str(int64_t(a)) + "/channels/" + Str(int64_t(ch)),
+              "a KHR_animation_pointer channel (" + ptr + ") drives the weights of mesh " + Str(x.mesh) +
+                  ", which only its clips may drive");
+        }
+      }
       const J* path = Get(target, "path");
       int64_t node = -1, node_mesh = -1, s = -1;
       if (!path || !path->is_string() || path->get<std::string>() != "weights" ||

@@ -236,6 +236,52 @@ TEST(ConformanceRobustness, EveryCutFileGivesAnError) {
   }
 }
 
+// Spec section 12: a Draco primitive (R14) and a KHR_animation_pointer channel at the
+// weights of a compressed mesh or of its node (R19), each added to a valid file.
+TEST(ConformanceRules, DracoOnACompressedPrimitiveAndAnAnimationPointerAtItsWeightsAreErrors) {
+  const std::string name = "valid/multi-required-text.gltf";
+  const json base = json::parse(ReadText(kDir + name));
+  mpvalidate::Options options;
+  options.khronos = false;
+  auto validate = [&](const json& j) {
+    const std::string text = j.dump();
+    return mpvalidate::ValidateBytes(std::vector<uint8_t>(text.begin(), text.end()), name, kDir + "valid", options);
+  };
+  ASSERT_EQ(validate(base).Count(mpvalidate::kError), 0);
+  int mesh = -1, node = -1;
+  for (size_t m = 0; m < base["meshes"].size() && mesh < 0; ++m)
+    if (base["meshes"][m].contains("extensions")) mesh = int(m);
+  ASSERT_GE(mesh, 0);
+  for (size_t n = 0; n < base["nodes"].size() && node < 0; ++n)
+    if (base["nodes"][n].value("mesh", -1) == mesh) node = int(n);
+  ASSERT_GE(node, 0);
+  {
+    json j = base;
+    j["meshes"][size_t(mesh)]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"] = {
+        {"bufferView", 0}, {"attributes", {{"POSITION", 0}}}};
+    mpvalidate::Report r = validate(j);
+    EXPECT_TRUE(r.HasCode("TARGET_LAYOUT_INVALID"));
+  }
+  for (const std::string pointer : {"/meshes/" + std::to_string(mesh) + "/weights",
+                                    "/nodes/" + std::to_string(node) + "/weights/0"}) {
+    json j = base;
+    json channel = {{"sampler", 0},
+                    {"target", {{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", pointer}}}}}}}};
+    j["animations"][0]["channels"].push_back(channel);
+    mpvalidate::Report r = validate(j);
+    EXPECT_TRUE(r.HasCode("WEIGHTS_CHANNEL_UNLISTED")) << pointer;
+  }
+  {
+    // A pointer at something else (a node's translation) is no concern of the extension.
+    json j = base;
+    json channel = {{"sampler", 0},
+                    {"target", {{"path", "pointer"},
+                                {"extensions", {{"KHR_animation_pointer", {{"pointer", "/nodes/" + std::to_string(node) + "/translation"}}}}}}}};
+    j["animations"][0]["channels"].push_back(channel);
+    EXPECT_FALSE(validate(j).HasCode("WEIGHTS_CHANNEL_UNLISTED"));
+  }
+}
+
 TEST(ConformanceRobustness, HostileJsonGivesAnErrorNotACrash) {
   mpvalidate::Options options;
   options.khronos = false;
