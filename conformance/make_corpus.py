@@ -18,6 +18,7 @@ import argparse
 import base64
 import copy
 import json
+import math
 import os
 import shutil
 import struct
@@ -258,6 +259,28 @@ def multi_input(path):
     b.write(path)
 
 
+def grid_frames(path, nx, ny, frames):
+    """A folder of OFF frames: an nx x ny vertex grid (two triangles per cell) under a
+    travelling wave. 255 x 257 = 65535 and 256 x 256 = 65536 vertices sit on both sides of
+    the UNSIGNED_SHORT bound of R24 (core glTF forbids index 65535)."""
+    os.makedirs(path, exist_ok=True)
+    tris = []
+    for y in range(ny - 1):
+        for x in range(nx - 1):
+            a = y * nx + x
+            tris += [(a, a + 1, a + nx + 1), (a, a + nx + 1, a + nx)]
+    for f in range(frames):
+        t = f / (frames - 1)
+        lines = ["OFF", "%d %d 0" % (nx * ny, len(tris))]
+        for y in range(ny):
+            for x in range(nx):
+                u, v = x / (nx - 1), y / (ny - 1)
+                lines.append("%.6f %.6f %.6f" % (u, v, 0.05 * math.sin(2 * math.pi * (u + t)) * math.cos(math.pi * v)))
+        lines += ["3 %d %d %d" % tri for tri in tris]
+        open(os.path.join(path, "f%02d.off" % f), "w").write("\n".join(lines) + "\n")
+    return path
+
+
 # ---- The corpus ----------------------------------------------------------------------------
 
 class Corpus:
@@ -391,6 +414,18 @@ def build(c):
     j, b = c.base("blob-C2", None)
     c.add("valid", "blob-required-connectivity-text", gltf_bytes(j, b), "all", ext=".gltf",
           note="the same as .gltf with an embedded data URI buffer")
+    # The R24 boundary: V = 65535 is the largest vertexCount whose CONNECTIVITY indices may be
+    # UNSIGNED_SHORT (the largest index 65534), V = 65536 needs UNSIGNED_INT.
+    for nx, ny in ((255, 257), (256, 256)):
+        V = nx * ny
+        src = grid_frames(os.path.join(c.tmp, "grid-%d" % V), nx, ny, 3)
+        j, b = c.base("grid-%d" % V, c.pack(src, "--levels", "0"))
+        want = 5123 if V <= 65535 else 5125
+        got = j["accessors"][j["meshes"][0]["primitives"][0]["indices"]]["componentType"]
+        assert got == want, (V, got)
+        c.add("valid", "grid-%d-required-connectivity" % V, glb_bytes(j, b), "all",
+              note="%d x %d OFF grid, 3 frames, pack --levels 0: V = %d with %s indices (R24 boundary)"
+                   % (nx, ny, V, "UNSIGNED_SHORT" if want == 5123 else "UNSIGNED_INT"))
     # Bitstream 1.2: static-table coding (pack --fast-decode, spec A.16), with and without levels.
     for name, src, levels in (("blob", blob, 2), ("components", c.sample("components", 5, 4), 0)):
         j, b = c.base("%s-S%d" % (name, levels), c.pack(src, "--required", "--fast-decode", "--levels", str(levels)))
@@ -668,6 +703,9 @@ def build(c):
           note="the indices count 3T - 3")
     j, b = C(); indices(j)["componentType"] = 5121
     c.add("connectivity", "indices-unsigned-byte", glb_bytes(j, b), "R24", "CONNECTIVITY_LAYOUT_INVALID")
+    j, b = c.base("grid-65536", None); indices(j)["componentType"] = 5123
+    c.add("connectivity", "indices-unsigned-short-65536-vertices", glb_bytes(j, b), "R24", "CONNECTIVITY_LAYOUT_INVALID",
+          note="V = 65536 with UNSIGNED_SHORT indices: the index 65535 is forbidden by core glTF (R24 stops at 65535)")
     j, b = C(); edit_section(j, b, "header", lambda d: d[:8] + bytes([d[8] & 0xFE]) + d[9:])
     c.add("connectivity", "header-flag-cleared", glb_bytes(j, b), "R25", "CONNECTIVITY_MISMATCH",
           note="HEADER flags bit 0 cleared, CRC recomputed; sections.connectivity still present")
