@@ -273,6 +273,36 @@ function decodeMesh( context, decoder, m ) {
 	// Accessors that use a section view (R5).
 	for ( const [ i, a ] of ( json.accessors || [] ).entries() ) if ( a.bufferView !== undefined && views.includes( a.bufferView ) ) throw new MorphpackFileError( `${at}.sections: SECTION_VIEW_SHARED: bufferViews[${a.bufferView}] is also used by accessors[${i}]`, `${at}.sections` );
 
+	// The HEADER first (R7, R8, R25, R27), and the memory it declares, before anything is
+	// allocated from the JSON's counts.
+	let info;
+	try {
+
+		info = decoder.readHeader( sections[ 0 ] );
+
+	} catch ( err ) {
+
+		throw new MorphpackFileError( `${at}.sections.header: ${err.message}`, `${at}.sections.header` );
+
+	}
+
+	for ( const [ k, h ] of [ [ 'vertexCount', 'vertexCount' ], [ 'frameCount', 'frameCount' ], [ 'basisCount', 'basisCount' ], [ 'levelCount', 'levelCount' ] ] ) {
+
+		if ( e[ k ] !== info[ h ] ) throw new MorphpackFileError( `${at}.${k}: HEADER_MISMATCH: ${e[ k ]}, the HEADER says ${info[ h ]}`, `${at}.${k}` );
+
+	}
+
+	if ( Math.abs( Math.fround( e.quantizationStep ) - info.coefficientStep ) > 1e-6 * info.coefficientStep ) throw new MorphpackFileError( `${at}.quantizationStep: STEP_MISMATCH: ${e.quantizationStep}, the HEADER says ${info.coefficientStep}`, `${at}.quantizationStep` );
+	if ( info.hasConnectivity !== ( s.connectivity !== undefined ) ) throw new MorphpackFileError( `${at}.sections.connectivity: CONNECTIVITY_MISMATCH: ${s.connectivity !== undefined ? 'present' : 'absent'}, the HEADER's flag is ${info.hasConnectivity ? 'set' : 'clear'}`, `${at}.sections.connectivity` );
+	if ( e.streamFeatures !== undefined ) {
+
+		const want = Object.keys( FEATURES ).filter( ( f ) => info[ FEATURES[ f ] ] );
+		if ( want.length !== e.streamFeatures.length || ! want.every( ( f ) => e.streamFeatures.includes( f ) ) ) throw new MorphpackFileError( `${at}.streamFeatures: STREAM_FEATURES_MISMATCH: ${JSON.stringify( e.streamFeatures )}, the HEADER's flags say ${JSON.stringify( want )}`, `${at}.streamFeatures` );
+
+	}
+
+	if ( decoder.estimateMemory && decoder.estimateMemory( info ) > decoder.memoryLimit ) throw new MorphpackFileError( `${at}.sections.header: STREAM_INVALID: MPK_ERROR_LIMIT: the stream would need ${decoder.estimateMemory( info )} bytes, above the decoder's memoryLimit ${decoder.memoryLimit}`, `${at}.sections.header` );
+
 	// Vertex maps (section 4) and the triangle list.
 	const prims = meshDef.primitives;
 	let offset = 0;
@@ -346,34 +376,8 @@ function decodeMesh( context, decoder, m ) {
 
 	}
 
-	// The stream (R7, R8, R13, R21, R25, R27).
-	let info;
-	try {
-
-		info = decoder.readHeader( sections[ 0 ] );
-
-	} catch ( err ) {
-
-		throw new MorphpackFileError( `${at}.sections.header: ${err.message}`, `${at}.sections.header` );
-
-	}
-
-	for ( const [ k, h ] of [ [ 'vertexCount', 'vertexCount' ], [ 'frameCount', 'frameCount' ], [ 'basisCount', 'basisCount' ], [ 'levelCount', 'levelCount' ] ] ) {
-
-		if ( e[ k ] !== info[ h ] ) throw new MorphpackFileError( `${at}.${k}: HEADER_MISMATCH: ${e[ k ]}, the HEADER says ${info[ h ]}`, `${at}.${k}` );
-
-	}
-
-	if ( Math.abs( Math.fround( e.quantizationStep ) - info.coefficientStep ) > 1e-6 * info.coefficientStep ) throw new MorphpackFileError( `${at}.quantizationStep: STEP_MISMATCH: ${e.quantizationStep}, the HEADER says ${info.coefficientStep}`, `${at}.quantizationStep` );
-	if ( info.hasConnectivity !== ( s.connectivity !== undefined ) ) throw new MorphpackFileError( `${at}.sections.connectivity: CONNECTIVITY_MISMATCH: ${s.connectivity !== undefined ? 'present' : 'absent'}, the HEADER's flag is ${info.hasConnectivity ? 'set' : 'clear'}`, `${at}.sections.connectivity` );
-	if ( e.streamFeatures !== undefined ) {
-
-		const want = Object.keys( FEATURES ).filter( ( f ) => info[ FEATURES[ f ] ] );
-		if ( want.length !== e.streamFeatures.length || ! want.every( ( f ) => e.streamFeatures.includes( f ) ) ) throw new MorphpackFileError( `${at}.streamFeatures: STREAM_FEATURES_MISMATCH: ${JSON.stringify( e.streamFeatures )}, the HEADER's flags say ${JSON.stringify( want )}`, `${at}.streamFeatures` );
-
-	}
-
 	if ( triangles && triangles.length !== 3 * info.triangleCount ) throw new MorphpackFileError( `${meshLabel( json, m )}: TRIANGLE_COUNT_MISMATCH: the primitives give ${triangles.length / 3} triangles, the HEADER says ${info.triangleCount}`, meshLabel( json, m ) );
+	// The stream (R13, R21).
 	let d;
 	try {
 
@@ -381,7 +385,8 @@ function decodeMesh( context, decoder, m ) {
 
 	} catch ( err ) {
 
-		const which = err.section ? names[ [ 'HEADER', 'CONNECTIVITY', 'BASIS', 'GROUPING', 'COARSE' ].indexOf( err.section ) ] : undefined;
+		const decoderNames = [ 'HEADER', ...( s.connectivity !== undefined ? [ 'CONNECTIVITY' ] : [] ), 'BASIS', 'GROUPING', 'COARSE', ...s.levels.map( ( _, i ) => `LEVEL ${e.levelCount - i}` ) ];
+		const which = err.section ? names[ decoderNames.indexOf( err.section ) ] : undefined;
 		const field = `${at}.sections${which ? '.' + which : err.section ? ` (${err.section})` : ''}`;
 		throw new MorphpackFileError( `${field}: STREAM_INVALID: ${err.message}`, field );
 
@@ -694,7 +699,7 @@ export class EXTMorphPCACompression extends Extension {
 
 	static EXTENSION_NAME = NAME;
 	extensionName = NAME;
-	prereadTypes = [ PropertyType.PRIMITIVE ];
+	prereadTypes = [ PropertyType.BUFFER, PropertyType.PRIMITIVE ];
 	prewriteTypes = [ PropertyType.ACCESSOR ];
 	readDependencies = [ 'morphpack.decoder' ];
 	writeDependencies = [ 'morphpack.encoder', 'morphpack.decoder' ];
@@ -730,9 +735,27 @@ export class EXTMorphPCACompression extends Extension {
 	}
 
 	/** @hidden */
-	preread( context ) {
+	preread( context, propertyType ) {
 
 		const json = context.jsonDoc.json;
+		if ( propertyType === PropertyType.BUFFER ) {
+
+			// Before glTF-Transform maps every buffer view: the section views of this extension
+			// are checked here, so that a damaged one is reported by its field.
+			for ( const [ m, meshDef ] of ( json.meshes || [] ).entries() ) {
+
+				if ( ! meshDef.extensions || ! meshDef.extensions[ NAME ] ) continue;
+				const { at, views } = parseExtension( json, m );
+				const s = meshDef.extensions[ NAME ].sections;
+				const names = [ 'header', ...( s.connectivity !== undefined ? [ 'connectivity' ] : [] ), 'basis', 'grouping', 'coarse', ...s.levels.map( ( _, i ) => `levels[${i}]` ) ];
+				views.forEach( ( v, i ) => viewBytes( context.jsonDoc, v, `${at}.sections.${names[ i ]}` ) );
+
+			}
+
+			return this;
+
+		}
+
 		this._decodedMeshes = new Map();
 		const meshes = ( json.meshes || [] ).map( ( m, i ) => [ m, i ] ).filter( ( [ m ] ) => m.extensions && m.extensions[ NAME ] );
 		if ( meshes.length === 0 ) return this;
