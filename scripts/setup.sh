@@ -12,7 +12,8 @@ DEB_PACKAGES=(
   libdraco-dev draco libcgal-dev libgmp-dev libmpfr-dev libglm-dev libmeshoptimizer-dev
   libgtest-dev googletest zstd libzstd-dev xz-utils
   clang libclang-rt-14-dev
-  # The WebAssembly decoder (scripts/build-wasm.sh): clang 14's wasm32-wasi target, wasm-opt.
+  # The WebAssembly decoder and encoder (scripts/build-wasm.sh, scripts/build-wasm-encoder.sh,
+  # which also needs libeigen3-dev above): clang 14's wasm32-wasi target, wasm-opt.
   wasi-libc libc++-14-dev-wasm32 libc++abi-14-dev-wasm32 libclang-rt-14-dev-wasm32 lld-14 binaryen
   # The browser tests of js/ (headless, driven by playwright-core from npm without a download).
   chromium
@@ -45,7 +46,9 @@ if [ ! -x "$here/tools/node/node_modules/.bin/gltf-validator" ] && [ ! -f "$here
   (cd "$here/tools/node" && npm install --silent --no-audit --no-fund gltf-validator@2.0.0-dev.3.10 gltfpack@1.3.0 >&2) || \
     echo "setup: warning: npm install failed; conformance and bench steps that need node tools will say so" >&2
 fi
-# The npm package in js/ (morphpack): its devDependencies (three, playwright-core, meshoptimizer)
+# The npm package in js/ (morphpack): its devDependencies (three, playwright-core, meshoptimizer,
+# @gltf-transform/core, extensions, functions and cli; sharp, which the cli needs, comes as
+# npm's prebuilt @img/sharp-* packages, no other download)
 # from js/package-lock.json into js/node_modules. Skipped when node_modules is newer than the lock.
 if [ -f "$here/js/package-lock.json" ]; then
   node_major="$(node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0)"

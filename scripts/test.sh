@@ -14,8 +14,9 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DMORPHPACK_WERROR=ON >/
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-echo "== WebAssembly decoder and the npm package (js/: Node tests, then Chromium)"
+echo "== WebAssembly decoder and encoder, and the npm package (js/: Node tests, then Chromium)"
 bash scripts/build-wasm.sh
+bash scripts/build-wasm-encoder.sh
 (cd js && npm test)
 
 if [ "${MORPHPACK_SKIP_SANITIZERS:-0}" != 1 ]; then
