@@ -24,7 +24,12 @@ if [ "${MORPHPACK_SKIP_SANITIZERS:-0}" != 1 ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMORPHPACK_SANITIZE=ON \
     -DMORPHPACK_WERROR=ON >/dev/null
   cmake --build build-asan -j"$jobs"
+  # The sanitizer pass leaves out the tests that only encode whole shared sequences and models
+  # for their rate or their bounds (the release pass runs them): under ASan + UBSan they took
+  # 2 290 of its 3 320 test-seconds (one hit the 600 s timeout), on encoder code the other tests
+  # reach with small inputs.
+  slow='^(GltfTools\.(PackEveryModelOfTheSharedData|ChickenCrossingWholeFileWithinPaperRate|MorphStressTestKeepsTwoPrimitivesAndThreeClips|DecodedFormBoundsAreHonestOnTheSharedData)|SharedData\.ChickenCrossingBeatsThePaperAtItsKG)$'
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs"
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" -E "$slow"
 fi
 echo "all tests passed"

@@ -89,7 +89,13 @@ endif()
 
 # Installation (cmake --install): find_package, pkg-config, the installed commands.
 if(TARGET morphpack AND TARGET morphpack-validate)
+  # A sanitizer build installs instrumented libraries: their consumers link the runtime too.
+  set(consumer_flags "")
+  if(MORPHPACK_SANITIZE)
+    set(consumer_flags "-fsanitize=address,undefined")
+  endif()
   add_test(NAME Install.PrefixServesFindPackagePkgConfigAndTheValidator
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   "${consumer_flags}")
   set_tests_properties(Install.PrefixServesFindPackagePkgConfigAndTheValidator PROPERTIES TIMEOUT 300)
 endif()
