@@ -872,6 +872,8 @@ export class EXTMorphPCACompression extends Extension {
 		const e = stream.json;
 		const posDef = ( a ) => {
 
+			// An accessor shared by two targets (after dedup(), say) gets one definition.
+			if ( context.accessorIndexMap.has( a ) ) return context.accessorIndexMap.get( a );
 			const d = context.createAccessorDef( a );
 			if ( d.min ) {
 
@@ -1205,7 +1207,17 @@ export class EXTMorphPCACompression extends Extension {
 
 		}
 
-		if ( plans.length ) {
+		if ( plans.length === 0 ) {
+
+			// Spec 7: no extension in extensionsUsed without an extension object on a mesh.
+			for ( const k of [ 'extensionsUsed', 'extensionsRequired' ] ) {
+
+				if ( json[ k ] ) json[ k ] = json[ k ].filter( ( n ) => n !== NAME );
+				if ( json[ k ] && json[ k ].length === 0 ) delete json[ k ];
+
+			}
+
+		} else {
 
 			// The compressed form: the decoded form's accessors have no data (spec 7).
 			json.extensionsRequired = json.extensionsRequired || [];

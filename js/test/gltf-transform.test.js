@@ -258,6 +258,9 @@ test( 'compressing every shared model and sequence through the extension: valid,
 			const native = join( tmp, `${name.replace( /\W+/g, '_' )}-pack.glb` );
 			execFileSync( MORPHPACK, [ 'pack', source, '-o', native, '--quiet' ], { stdio: [ 'ignore', 'ignore', 'pipe' ] } );
 			const doc = await io().read( source );
+			// glTF-Transform writes its own asset.generator (about 36 bytes), pack none: not the
+			// extension's output, and 1.2 % of SimpleMorph's 2.9 kB.
+			doc.getRoot().getAsset().generator = '';
 			await doc.transform( unpartition(), morphpack( {} ) );
 			const out = join( tmp, `${name.replace( /\W+/g, '_' )}-ext.glb` );
 			await io().write( out, doc );
