@@ -534,6 +534,12 @@ def build(c):
     c.add("primitives", "target-missing", glb_bytes(j, b), "R14", "TARGET_LAYOUT_INVALID")
     j, b = R(); t = j["meshes"][0]["primitives"][0]["targets"]; t[1]["NORMAL"] = t[1]["POSITION"]
     c.add("primitives", "target-with-normal", glb_bytes(j, b), "R14", "TARGET_LAYOUT_INVALID")
+    j, b = R()
+    j["meshes"][0]["primitives"][0]["extensions"] = {
+        "KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": 0}}}
+    j.setdefault("extensionsUsed", []).append("KHR_draco_mesh_compression")
+    c.add("primitives", "draco-on-a-compressed-primitive", glb_bytes(j, b), "R14", "TARGET_LAYOUT_INVALID",
+          note="spec section 12: Draco would supply POSITION in its own vertex order, without targets")
 
     # --- clips (R15 .. R20) ------------------------------------------------------------------
     j, b = R(); ext(j)["clips"][0]["sampler"] = 3
@@ -564,6 +570,13 @@ def build(c):
     j, b = R(); a = copy.deepcopy(j["animations"][0]); a["name"] = "unlisted"
     j["animations"].append(a)
     c.add("clips", "weights-channel-unlisted", glb_bytes(j, b), "R19", "WEIGHTS_CHANNEL_UNLISTED")
+    j, b = R(); a = j["animations"][0]
+    a["samplers"].append(dict(a["samplers"][0]))
+    a["channels"].append({"sampler": len(a["samplers"]) - 1, "target": {
+        "path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/meshes/0/weights"}}}})
+    j.setdefault("extensionsUsed", []).append("KHR_animation_pointer")
+    c.add("clips", "animation-pointer-at-mesh-weights", glb_bytes(j, b), "R19", "WEIGHTS_CHANNEL_UNLISTED",
+          note="spec section 12: only the clips drive the weights of a compressed mesh")
     j, b = R(); j["meshes"][0]["weights"][0] = 1
     c.add("clips", "mesh-weights-not-zero", glb_bytes(j, b), "R20", "DEFAULT_WEIGHTS_INVALID")
     j, b = R(); j["nodes"][0]["weights"] = [0, 0, 0]

@@ -51,6 +51,24 @@ after( () => {
 
 } );
 
+/** Whether a corpus case declares KHR_draco_mesh_compression (read from its JSON chunk). */
+function usesDraco( c ) {
+
+	const bytes = readFileSync( join( CONFORMANCE, c.file ) );
+	let text = bytes.toString( 'utf8' );
+	if ( c.file.endsWith( '.glb' ) ) text = bytes.subarray( 20, 20 + bytes.readUInt32LE( 12 ) ).toString( 'utf8' );
+	try {
+
+		return ( JSON.parse( text ).extensionsUsed || [] ).includes( 'KHR_draco_mesh_compression' );
+
+	} catch {
+
+		return false;
+
+	}
+
+}
+
 async function parseCase( c, validate ) {
 
 	const bytes = readFileSync( join( CONFORMANCE, c.file ) );
@@ -101,6 +119,15 @@ for ( const validate of [ true, false ] ) {
 
 			t.assert.ok( error instanceof Error, `${label}: the load did not reject` );
 			if ( CORE.has( c.code ) && ! error.code ) continue; // three.js rejected it first
+			if ( usesDraco( c ) && ! error.code ) {
+
+				// GLTFLoader refuses a file that declares Draco when it has no DRACOLoader, before
+				// any plugin runs: still a rejection, and the right one for this loader.
+				t.assert.match( error.message, /DRACOLoader/, `${label}: ${error.message}` );
+				continue;
+
+			}
+
 			if ( CORE.has( c.code ) && ! validate ) {
 
 				t.assert.ok( typeof error.code === 'string', `${label}: ${error.message}` );
@@ -118,3 +145,55 @@ for ( const validate of [ true, false ] ) {
 	} );
 
 }
+
+// GLTFLoader refuses the Draco case before the plugin runs (above), so the plugin's own R14 and
+// R19 checks are called here on the corpus files' JSON, as the plugin calls them.
+test( 'R14 (Draco on a compressed primitive) and R19 (an animation pointer at its weights), by the plugin\'s rules', { skip: cases.length ? false : 'conformance/corpus.json not found' }, async ( t ) => {
+
+	const R = await import( '../three/rules.js' );
+	const jsonOf = ( file ) => {
+
+		const b = readFileSync( join( CONFORMANCE, file ) );
+		return JSON.parse( b.subarray( 20, 20 + b.readUInt32LE( 12 ) ).toString( 'utf8' ) );
+
+	};
+
+	const codeOf = ( fn ) => {
+
+		try {
+
+			fn();
+			return null;
+
+		} catch ( e ) {
+
+			return e.code;
+
+		}
+
+	};
+
+	for ( const [ file, code, check ] of [
+		[ 'primitives/draco-on-a-compressed-primitive.glb', 'TARGET_LAYOUT_INVALID', ( j, x ) => R.checkPrimitives( j, x ) ],
+		[ 'clips/animation-pointer-at-mesh-weights.glb', 'WEIGHTS_CHANNEL_UNLISTED', ( j, x ) => {
+
+			R.checkPrimitives( j, x );
+			R.checkClips( j, x );
+			R.checkChannelsAndWeights( j, x );
+
+		} ],
+	] ) {
+
+		const c = cases.find( ( k ) => k.file === file );
+		t.assert.ok( c, `${file} is in the corpus` );
+		const json = jsonOf( file );
+		t.assert.strictEqual( codeOf( () => check( json, R.parseExtension( json, 0 ) ) ), code, file );
+		// The same file without the breaking edit passes the same checks.
+		const fixed = structuredClone( json );
+		if ( code === 'TARGET_LAYOUT_INVALID' ) delete fixed.meshes[ 0 ].primitives[ 0 ].extensions;
+		else fixed.animations[ 0 ].channels.pop();
+		t.assert.strictEqual( codeOf( () => check( fixed, R.parseExtension( fixed, 0 ) ) ), null, `${file} without its edit` );
+
+	}
+
+} );

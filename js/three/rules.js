@@ -341,6 +341,14 @@ export function checkPrimitives( json, x ) {
 		const n = accessorCount( posAcc );
 		if ( n < 0 ) fail( C.TARGET_LAYOUT_INVALID, pp + '/attributes', 'the primitive has no valid POSITION accessor' );
 		if ( ! accessorIs( posAcc, 'VEC3', 5126 ) ) fail( C.TARGET_LAYOUT_INVALID, pp + '/attributes/POSITION', `POSITION accessors[${pos}] is not VEC3 FLOAT` );
+		// R14 (spec section 12): Draco would supply POSITION in its own vertex order and no
+		// morph targets; the decoded form needs both in the glTF order.
+		if ( isObject( prim.extensions ) && prim.extensions.KHR_draco_mesh_compression !== undefined ) {
+
+			fail( C.TARGET_LAYOUT_INVALID, pp + '/extensions/KHR_draco_mesh_compression', 'a primitive of a compressed mesh has KHR_draco_mesh_compression (Draco supplies POSITION in its own vertex order and no morph targets)' );
+
+		}
+
 		const targets = Array.isArray( prim.targets ) ? prim.targets : [];
 		if ( targets.length !== T ) fail( C.TARGET_LAYOUT_INVALID, prim.targets ? pp + '/targets' : pp, `the primitive has ${targets.length} morph targets, 3K + 3 = ${T}` );
 		targets.forEach( ( t, i ) => {
@@ -490,6 +498,15 @@ export function checkDuplicateClips( exts ) {
 
 }
 
+/** Whether a JSON pointer names the weights of mesh m, of a node instantiating it, or an element of them. */
+function pointsAtWeights( json, m, pointer ) {
+
+	const names = ( prefix ) => pointer === prefix || pointer.startsWith( prefix + '/' );
+	if ( names( `/meshes/${m}/weights` ) ) return true;
+	return ( json.nodes || [] ).some( ( node, n ) => isObject( node ) && node.mesh === m && names( `/nodes/${n}/weights` ) );
+
+}
+
 /** R19, R20 for one mesh. */
 export function checkChannelsAndWeights( json, x ) {
 
@@ -497,6 +514,15 @@ export function checkChannelsAndWeights( json, x ) {
 	( json.animations || [] ).forEach( ( anim, a ) => {
 
 		( anim?.channels || [] ).forEach( ( ch, i ) => {
+
+			// R19 (spec section 12): a KHR_animation_pointer channel must not drive the weights
+			// of this mesh or of a node that instantiates it; only the clips do.
+			const pointer = ch?.target?.extensions?.KHR_animation_pointer?.pointer;
+			if ( typeof pointer === 'string' && pointsAtWeights( json, x.mesh, pointer ) ) {
+
+				fail( C.WEIGHTS_CHANNEL_UNLISTED, `/animations/${a}/channels/${i}`, `a KHR_animation_pointer channel (${pointer}) drives the weights of mesh ${x.mesh}, which only its clips may drive` );
+
+			}
 
 			const node = ( json.nodes || [] )[ ch?.target?.node ];
 			if ( ch?.target?.path !== 'weights' || ! isObject( node ) || node.mesh !== x.mesh ) return;
@@ -767,8 +793,9 @@ export function checkHeader( json, x, info, triangleCount ) {
 
 	}
 
+	// R8: the JSON number read as float32 equals the HEADER's float32 step exactly.
 	const step32 = Math.fround( x.step );
-	if ( ! ( Math.abs( step32 - info.coefficientStep ) <= 1e-6 * Math.abs( info.coefficientStep ) ) ) {
+	if ( step32 !== Math.fround( info.coefficientStep ) ) {
 
 		fail( C.STEP_MISMATCH, x.ptr + '/quantizationStep', `quantizationStep ${x.step} differs from the HEADER's step ${info.coefficientStep}` );
 
