@@ -600,7 +600,7 @@ TEST_F(GltfTools, DecodedFormBoundsAreHonestOnGeneratedSamples) {
 }
 
 // Every shared model and sequence (sequences cut to their first 20 frames to keep the test
-// short; spec section 12.7 has the whole sequences), packed with the fallback and unpacked.
+// short; spec/rationale.md section 7 has the whole sequences), packed with the fallback and unpacked.
 TEST_F(GltfTools, DecodedFormBoundsAreHonestOnTheSharedData) {
   if (!Exists(kData)) GTEST_SKIP() << "shared data absent: " << kData << " not found";
   std::vector<std::pair<std::string, std::string>> inputs;  // name, pack input and options

@@ -128,7 +128,7 @@ function meanNormalError( source, packed ) {
 test( 'normals: hard edges follow the deformation; a surface that turns over keeps its stored normals', { skip }, async ( t ) => {
 
 	// AnimatedMorphCube: flat faces (split vertices) deformed. The stored normals are off by
-	// 2.4 deg on average (spec 12.4); transported over the primitive's own triangles, far less.
+	// 2.4 deg on average (spec/rationale.md section 4); transported over the primitive's own triangles, far less.
 	const cube = await sourceAndPacked( 'AnimatedMorphCube' );
 	t.assert.strictEqual( GLTFMorphPCACompression.getInfo( meshesOf( cube.packed.scene )[ 0 ] ).normals, 'transport' );
 	const e = meanNormalError( cube.source, cube.packed );
