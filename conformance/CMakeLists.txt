@@ -1,4 +1,4 @@
-# Conformance: decoder vectors (spec A.13); the extension validator comes with issue 4.
+# Conformance: decoder vectors (spec A.13) and the extension validator.
 # The coverage analysis of the vectors replays GROUPING and the coarse traversal with the
 # library's shared code (lib/src/common), as the decoder runs them; JSON through nlohmann_json.
 find_package(nlohmann_json 3 REQUIRED)
@@ -14,7 +14,7 @@ target_include_directories(make_vectors PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_link_libraries(make_vectors PRIVATE morphpack_conformance morphpack_encoder morphpack_io morphpack_metrics)
 target_compile_options(make_vectors PRIVATE ${MORPHPACK_WARNINGS})
 
-# The extension validator (issue 4): morphpack-validate and its library (the runner test links
+# The extension validator: morphpack-validate and its library (the runner test links
 # it). JSON through nlohmann_json; the decoder through its C API only.
 find_package(nlohmann_json 3 QUIET)
 add_library(morphpack_validate STATIC validate.cpp validate_codes.cpp validate_khronos.cpp)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Packs every model of ../shared/data with the converter (fallback and --required forms) and
-# validates the results with morphpack-validate: the converter's files must have no errors
-# (issue 4). Slow (minutes): not part of ctest. OBJ sequences use their first FRAMES frames.
+# validates the results with morphpack-validate: the converter's files must have no errors.
+# Slow (minutes): not part of ctest. OBJ sequences use their first FRAMES frames.
 #
 #   conformance/check_shared_data.sh BUILD_DIR [FRAMES]
 set -uo pipefail

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerates the conformance corpus of conformance/ (issue 4; conformance/README.md).
+"""Regenerates the conformance corpus of conformance/ (conformance/README.md).
 
     python3 conformance/make_corpus.py --morphpack build/gltf-tools/morphpack \
         --validate build/conformance/morphpack-validate

@@ -1,4 +1,4 @@
-// morphpack-validate: the EXT_morph_pca_compression validator (issue 4).
+// morphpack-validate: the EXT_morph_pca_compression validator.
 //
 // Checks a .glb / .gltf against every validity rule of spec/README.md section 6 (R1 .. R25),
 // decodes every stream through the decoder's C API (lib/include/morphpack/morphpack.h) and

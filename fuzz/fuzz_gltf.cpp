@@ -1,4 +1,4 @@
-// fuzz_gltf: the glTF reader paths on arbitrary bytes (issue 6): the validator
+// fuzz_gltf: the glTF reader paths on arbitrary bytes: the validator
 // (morphpack-validate's ValidateBytes, which also decodes every stream), and the converter's
 // load + extension parsing + decode + rule checks + unpack, as `morphpack unpack` and `info`
 // run them. Nothing may crash, hang, or read out of bounds; errors are expected.

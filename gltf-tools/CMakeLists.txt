@@ -1,4 +1,4 @@
-# The morphpack command line: glTF in and out (issue 3). Uses only the library's public API.
+# The morphpack command line: glTF in and out. Uses only the library's public API.
 #
 # The files follow the pipeline:
 #   gltf_model    load / save a glTF (tinygltf), checked accessor access, buffer compaction

@@ -256,7 +256,7 @@ TEST(Codec, BadInputIsAnErrorNotACrash) {
   EXPECT_FALSE(Encode(mesh, negative, &r).ok());
 }
 
-// The paper's Table 2 point for chickenCrossing, measured on the shared data (issue 2).
+// The paper's Table 2 point for chickenCrossing, measured on the shared data.
 TEST(SharedData, ChickenCrossingBeatsThePaperAtItsKG) {
   const std::string dir = std::string(MORPHPACK_SHARED_DATA) + "/chickenCrossing.tar.xz";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared data not found: " << dir;

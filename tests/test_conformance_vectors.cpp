@@ -134,7 +134,7 @@ TEST(ConformanceVectors, TheManifestListsEveryVectorWithItsTrianglesAndMeasuredC
   for (const std::string& name : VectorNames()) EXPECT_TRUE(listed.count(name)) << name << " is not in manifests/valid.json";
 }
 
-// The paths of issue 14 (and of A.5 .. A.8, A.16) that the vector set must reach, checked on
+// The decoder paths (of A.5 .. A.8, A.16) that the vector set must reach, checked on
 // the measured coverage of manifests/valid.json (the test above ties it to the bytes), in each of
 // the bitstream versions 1.0, 1.1 and 1.2.
 TEST(ConformanceVectors, TheVectorsReachEveryDecoderPathInEveryVersion) {

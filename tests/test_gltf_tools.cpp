@@ -1,4 +1,4 @@
-// The morphpack command-line tool, run as a program on real conversions (issue 3):
+// The morphpack command-line tool, run as a program on real conversions:
 // sample -> pack -> unpack round trips, every glTF of ../shared/data/gltf, and hostile input
 // that must fail with a message, a non-zero exit and no output file. When the Khronos
 // validator is installed (tools/node/node_modules/gltf-validator), outputs are validated too.
@@ -404,7 +404,7 @@ TEST_F(GltfTools, PackEveryModelOfTheSharedData) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The decoded form's bounds (spec section 2.1, issue 14): the box an engine derives from
+// The decoded form's bounds (spec section 2.1): the box an engine derives from
 // accessor min/max by three.js's computeBounds rule (base POSITION box grown per axis by the
 // largest |min|, |max| over the targets) against the box of the positions the file plays.
 

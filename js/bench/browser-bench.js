@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// Browser measurements (issue 12), printed as figures; not a test.
+// Browser measurements, printed as figures; not a test.
 //
 //   node bench/browser-bench.js [--reps 15] [--only decode|progressive] [--json OUT.json]
 //
