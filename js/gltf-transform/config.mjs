@@ -58,6 +58,22 @@ function number( name, integer = false ) {
 
 }
 
+// Errors of these commands name the input file (the extension itself sees no file name).
+async function named( file, promise ) {
+
+	try {
+
+		return await promise;
+
+	} catch ( e ) {
+
+		e.message = `${file}: ${e.message}`;
+		throw e;
+
+	}
+
+}
+
 export default {
 	extensions: [ ...ALL_EXTENSIONS, EXTMorphPCACompression ],
 	dependencies,
@@ -84,14 +100,14 @@ export default {
 				if ( options.levels !== undefined ) o.levels = options.levels;
 				if ( options.fastDecode ) o.fastDecode = true;
 				if ( options.keepVertexOrder ) o.keepVertexOrder = true;
-				return Session.create( io, logger, args.input, args.output ).transform( morphpack( o ) );
+				return named( args.input, Session.create( io, logger, args.input, args.output ).transform( morphpack( o ) ) );
 
 			} );
 		program
 			.command( 'unmorphpack', 'Decode EXT_morph_pca_compression into ordinary accessors and remove it' )
 			.argument( '<input>', 'Path to read glTF 2.0 (.glb, .gltf) model' )
 			.argument( '<output>', 'Path to write output' )
-			.action( ( { args, logger } ) => Session.create( io, logger, args.input, args.output ).transform( unmorphpack() ) );
+			.action( ( { args, logger } ) => named( args.input, Session.create( io, logger, args.input, args.output ).transform( unmorphpack() ) ) );
 
 	},
 };

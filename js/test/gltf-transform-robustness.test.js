@@ -274,3 +274,28 @@ test( 'reading without the decoder installed names the missing dependency', asyn
 	await assert.rejects( bare.readBinary( glb( load( 'sample-required' ) ) ), /morphpack\.decoder/ );
 
 } );
+
+test( 'the gltf-transform CLI with config.mjs: a damaged file exits non-zero naming file and field, and writes nothing', async () => {
+
+	const { mkdtempSync, writeFileSync, existsSync, rmSync } = await import( 'node:fs' );
+	const { spawnSync } = await import( 'node:child_process' );
+	const { tmpdir } = await import( 'node:os' );
+	const dir = mkdtempSync( join( tmpdir(), 'morphpack-gt-cli-' ) );
+	try {
+
+		const f = clone( load( 'sample-required' ) );
+		viewBytes( f, ext( f ).sections.coarse )[ 10 ] ^= 0xff;
+		const input = join( dir, 'damaged.glb' ), output = join( dir, 'out.glb' );
+		writeFileSync( input, glb( f ) );
+		const r = spawnSync( process.execPath, [ join( REPO, 'js/node_modules/@gltf-transform/cli/bin/cli.js' ), 'unmorphpack', input, output, '--config', join( REPO, 'js/gltf-transform/config.mjs' ) ], { encoding: 'utf8' } );
+		assert.notEqual( r.status, 0, r.stdout + r.stderr );
+		assert.match( r.stdout + r.stderr, /damaged\.glb: .*sections\.coarse: STREAM_INVALID/ );
+		assert.ok( ! existsSync( output ), 'no output written' );
+
+	} finally {
+
+		rmSync( dir, { recursive: true, force: true } );
+
+	}
+
+} );

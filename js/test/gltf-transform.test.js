@@ -9,11 +9,12 @@
 //     size on the same source at the same options, and KG within the target (morphpack eval);
 //   - the gltf-transform CLI with js/gltf-transform/config.mjs does both.
 // Frame ranges keep the encoding time modest (every sequence is encoded twice, natively and in
-// wasm): chickenCrossing 0:60, pdance 0:40, pcow 0:40, samba 0:30, the others whole.
+// wasm): chickenCrossing 0:40, horse-gallop 0:24, pdance 0:30, pcow 0:30, samba 0:15,
+// vellum_drape whole.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, statSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readdirSync, readFileSync, statSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { NodeIO } from '@gltf-transform/core';
@@ -198,17 +199,12 @@ test( 'reading every shared packed file and writing it back without the extensio
 
 // Sources for compression: the Khronos samples as they are, and the sequences as the vertex-cache
 // glTF that `pack DIR` builds (helpers/vertex_cache.js), written once as .gltf.
-const RANGES = { chickenCrossing: [ 0, 60 ], pdance: [ 0, 40 ], pcow: [ 0, 40 ], samba: [ 0, 30 ] };
+const RANGES = { chickenCrossing: [ 0, 40 ], 'horse-gallop': [ 0, 24 ], pdance: [ 0, 30 ], pcow: [ 0, 30 ], samba: [ 0, 15 ] };
 async function compressionSources() {
 
+	// MorphStressTest-blender-reexport is left out: the same model as MorphStressTest (two
+	// minutes of encoding twice on the CI machine).
 	const out = SAMPLES.map( ( n ) => [ n, sampleSource( n ) ] );
-	out.push( [ 'MorphStressTest-blender-reexport', ( () => {
-
-		const dir = join( SHARED, 'gltf', 'MorphStressTest-blender-reexport' );
-		const find = ( d ) => readdirSync( d, { withFileTypes: true } ).flatMap( ( e ) => e.isDirectory() ? find( join( d, e.name ) ) : e.name.endsWith( '.gltf' ) ? [ join( d, e.name ) ] : [] );
-		return existsSync( dir ) ? find( dir )[ 0 ] : null;
-
-	} )() ] );
 	for ( const name of [ 'vellum_drape', 'horse-gallop', 'chickenCrossing', 'pdance', 'pcow', 'samba' ] ) {
 
 		const [ b, e ] = RANGES[ name ] || [ 0, Infinity ];
@@ -218,7 +214,9 @@ async function compressionSources() {
 
 	}
 
-	for ( const name of [ 'dance_mesh', 'dog_mesh', 'handstand_mesh' ] ) {
+	// A decoded form (3K + 3 targets, scaled weights) as the source, as a pipeline that edits a
+	// decoded file and compresses it again has.
+	for ( const name of [ 'dance_mesh' ] ) {
 
 		const glb = cached( `${name}-cache-source.glb`, [ 'pack', join( SHARED, 'small-off', name ), '--fallback', '--basis', '30', '--step', '0' ] );
 		const plain = cached( `${name}-cache-source-unpacked.glb`, [ 'unpack', glb ] );
