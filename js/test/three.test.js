@@ -83,6 +83,79 @@ test( 'bounds come from every decoded frame, not from the target min/max', { ski
 
 } );
 
+// A GLB with its JSON chunk replaced by edit(json) (the BIN chunk kept as it is).
+function editGlb( buffer, edit ) {
+
+	const u8 = new Uint8Array( buffer );
+	const dv = new DataView( buffer );
+	const jsonLength = dv.getUint32( 12, true );
+	const json = JSON.parse( new TextDecoder().decode( u8.subarray( 20, 20 + jsonLength ) ) );
+	edit( json );
+	let text = JSON.stringify( json );
+	while ( text.length % 4 ) text += ' ';
+	const jsonBytes = new TextEncoder().encode( text );
+	const rest = u8.subarray( 20 + jsonLength );
+	const out = new Uint8Array( 20 + jsonBytes.length + rest.length );
+	const ov = new DataView( out.buffer );
+	out.set( u8.subarray( 0, 12 ) );
+	ov.setUint32( 8, out.length, true );
+	ov.setUint32( 12, jsonBytes.length, true );
+	ov.setUint32( 16, 0x4e4f534a, true );
+	out.set( jsonBytes, 20 );
+	out.set( rest, 20 + jsonBytes.length );
+	return out.buffer;
+
+}
+
+test( 'the whole stream\'s box is the file\'s animatedMin / animatedMax; without them, the same box from the frames', { skip }, async ( t ) => {
+
+	const f = files();
+	const bytes = arrayBufferOf( f.required );
+	const boxOf = async ( buffer ) => meshesOf( ( await load( buffer ) ).gltf.scene )[ 0 ].geometry.boundingBox;
+	let own;
+	// The file's box, and the same file with it widened by a quarter of its size on each side
+	// (R29 holds still: it contains the positions, only validate checks how tightly) or removed.
+	const variant = ( edit ) => editGlb( bytes.slice( 0 ), ( json ) => {
+
+		const e = json.meshes[ 0 ].extensions.EXT_morph_pca_compression;
+		own = { min: e.primitives[ 0 ].animatedMin.slice(), max: e.primitives[ 0 ].animatedMax.slice() };
+		for ( const p of e.primitives ) edit( p );
+
+	} );
+	const wide = variant( ( p ) => {
+
+		const lo = p.animatedMin, hi = p.animatedMax;
+		p.animatedMin = lo.map( ( v, i ) => v - 0.25 * ( hi[ i ] - lo[ i ] ) );
+		p.animatedMax = hi.map( ( v, i ) => v + 0.25 * ( hi[ i ] - lo[ i ] ) );
+
+	} );
+	const none = variant( ( p ) => {
+
+		delete p.animatedMin;
+		delete p.animatedMax;
+
+	} );
+	const fromFile = await boxOf( bytes ), fromWide = await boxOf( wide ), fromFrames = await boxOf( none );
+	// Section 10's tolerance, twice: once for the float32 box, once for the plugin's widening.
+	const M = Math.max( ...fromWide.min.toArray().map( Math.abs ), ...fromWide.max.toArray().map( Math.abs ) );
+	const tol = 2 * 2 ** - 16 * ( 1 + M );
+	for ( let i = 0; i < 3; i ++ ) {
+
+		const lo = Math.fround( own.min[ i ] ), hi = Math.fround( own.max[ i ] ), q = 0.25 * ( hi - lo );
+		// The plugin takes the file's box (widened by section 10's tolerance only) ...
+		t.assert.ok( Math.abs( fromWide.min.getComponent( i ) - ( lo - q ) ) <= tol, `axis ${i}: min ${fromWide.min.getComponent( i )}, the file's ${lo - q}` );
+		t.assert.ok( Math.abs( fromWide.max.getComponent( i ) - ( hi + q ) ) <= tol, `axis ${i}: max ${fromWide.max.getComponent( i )}, the file's ${hi + q}` );
+		// ... which, as packed, is the box computed from the frames.
+		t.assert.ok( Math.abs( fromFile.min.getComponent( i ) - fromFrames.min.getComponent( i ) ) <= tol, `axis ${i}: min ${fromFile.min.getComponent( i )} vs ${fromFrames.min.getComponent( i )} from the frames` );
+		t.assert.ok( Math.abs( fromFile.max.getComponent( i ) - fromFrames.max.getComponent( i ) ) <= tol, `axis ${i}: max ${fromFile.max.getComponent( i )} vs ${fromFrames.max.getComponent( i )} from the frames` );
+
+	}
+
+	checkBounds( t, ( await load( bytes ) ).gltf );
+	checkBounds( t, ( await load( none ) ).gltf );
+
+} );
+
 test( 'a file of the earlier form (no decodedForm) plays like its unpacked form, on every path', { skip }, async ( t ) => {
 
 	const f = files();

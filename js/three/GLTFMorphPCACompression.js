@@ -15,7 +15,8 @@
 //            morphTargetInfluences are evaluated on the CPU into the position attribute when the
 //            renderer updates the scene's matrices (Object3D.updateMatrixWorld, before it uploads
 //            attributes), or by GLTFMorphPCACompression.update(root).
-// The mixer drives mesh.morphTargetInfluences in both. Bounds come from every decoded frame.
+// The mixer drives mesh.morphTargetInfluences in both. Bounds hold every decoded frame: the file's
+// animatedMin / animatedMax once the stream is whole, else computed from the decoded frames.
 //
 // Hooks used: beforeRoot, loadBufferView, loadMesh, loadAnimation, afterRoot (public plugin
 // hooks); parser methods used: getDependency, loadMesh, loadAnimation (the defaults, as
@@ -1358,14 +1359,27 @@ vec3 mpOffset() {
 		const st = ps.mesh;
 		const x = st.x;
 		const { mean, basis, step } = st.basis;
-		const q = st.q, map = ps.map;
+		const q = st.q, map = ps.map, final = st.final;
 		let result = null;
 		ps.computeBounds = () => {
 
 			if ( result ) return result;
 			const box = new Box3();
 			const sphere = new Sphere();
-			if ( map.length ) {
+			// Once the stream is whole, a file of version 2 gives the primitive's box of every
+			// decoded frame (animatedMin / animatedMax, spec section 3.3 and R29): no frame is
+			// evaluated. A coarser state, or a file without them, evaluates the frames.
+			const own = x.primitives[ ps.index ];
+			if ( final && own && own.animatedMin && own.animatedMax && map.length ) {
+
+				const lo = own.animatedMin.map( Math.fround ), hi = own.animatedMax.map( Math.fround );
+				const e = R.tolerance( Math.max( ...lo.map( Math.abs ), ...hi.map( Math.abs ) ) );
+				box.min.set( lo[ 0 ] - e, lo[ 1 ] - e, lo[ 2 ] - e );
+				box.max.set( hi[ 0 ] + e, hi[ 1 ] + e, hi[ 2 ] + e );
+				box.getCenter( sphere.center );
+				sphere.radius = 0.5 * box.getSize( new Vector3() ).length() * ( 1 + 1e-7 );
+
+			} else if ( map.length ) {
 
 				const seen = new Uint8Array( x.V );
 				const verts = [];
