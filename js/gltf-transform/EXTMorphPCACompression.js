@@ -693,6 +693,30 @@ function usedOnlyBy( accessor, allowed ) {
 
 }
 
+// A copy of the bytes of `array` padded to a multiple of 4 (the next view stays aligned).
+function padded( array ) {
+
+	const bytes = new Uint8Array( ( array.byteLength + 3 ) & ~ 3 );
+	bytes.set( new Uint8Array( array.buffer, array.byteOffset, array.byteLength ) );
+	return bytes;
+
+}
+
+// A buffer view of the fallback data (spec 7) for accessor definition `def`.
+function fallbackView( views, def, array, target ) {
+
+	views.push( { bytes: padded( array ), defs: [ def ], target, fallback: true } );
+
+}
+
+// Section views: padded like accessor data (pack aligns them too); write() sets byteLength
+// back to the section's size (spec 3.2), the padding stays as a gap.
+function sectionView( kind, bytes ) {
+
+	return { kind, level: kind === 'level', bytes: padded( bytes ), length: bytes.byteLength };
+
+}
+
 // ---------------------------------------------------------------------------------------------
 
 export class EXTMorphPCACompression extends Extension {
@@ -828,19 +852,23 @@ export class EXTMorphPCACompression extends Extension {
 
 			const kept = mesh.getExtension( NAME );
 			const stream = kept && kept.getStream();
-			const untouched = stream && stream.hash === hashMesh( mesh, stream.clips ) && stream.clips.length === clips.length && stream.clips.every( ( c, i ) => c.sampler === clips[ i ].sampler );
+			// A stream with CONNECTIVITY has no fallback form (spec 4, R24: its indices come from the
+			// stream): with fallback it is encoded again with plain indices.
+			const untouched = stream && stream.hash === hashMesh( mesh, stream.clips ) && stream.clips.length === clips.length && stream.clips.every( ( c, i ) => c.sampler === clips[ i ].sampler ) &&
+				! ( this._options.fallback && stream.json.sections.connectivity !== undefined );
 			plans.push( untouched ? this._keptPlan( context, mesh, stream, clips ) : this._encodePlan( context, mesh, clips, where, allowed ) );
 
 		}
 
 		// Buffer views: per buffer, first the views accessors use (4-byte aligned), then every
-		// mesh's HEADER .. COARSE, then the LEVEL sections (spec 8.3).
+		// mesh's HEADER .. COARSE, then the LEVEL sections, then the fallback data (spec 8.3).
 		const buffer = document.getRoot().listBuffers()[ 0 ];
 		if ( plans.length && ! buffer ) throw new Error( `[${NAME}] writing needs a Buffer in the document` );
 		const views = [];
 		for ( const p of plans ) views.push( ...p.dataViews );
 		for ( const p of plans ) views.push( ...p.sectionViews.filter( ( v ) => ! v.level ) );
 		for ( const p of plans ) views.push( ...p.sectionViews.filter( ( v ) => v.level ) );
+		for ( const p of plans ) views.push( ...p.fallbackViews );
 		if ( views.length ) {
 
 			if ( ! context.otherBufferViews.has( buffer ) ) context.otherBufferViews.set( buffer, [] );
@@ -867,7 +895,8 @@ export class EXTMorphPCACompression extends Extension {
 
 	_keptPlan( context, mesh, stream, clips ) {
 
-		const dataViews = [];
+		const dataViews = [], fallbackViews = [];
+		const fallback = Boolean( this._options.fallback );
 		const prims = mesh.listPrimitives();
 		const e = stream.json;
 		const posDef = ( a ) => {
@@ -882,6 +911,7 @@ export class EXTMorphPCACompression extends Extension {
 
 			}
 
+			if ( fallback ) fallbackView( fallbackViews, d, a.getArray(), 34962 );
 			return this._addDef( context, d, a );
 
 		};
@@ -890,14 +920,23 @@ export class EXTMorphPCACompression extends Extension {
 
 			posDef( p.getAttribute( 'POSITION' ) );
 			for ( const t of p.listTargets() ) posDef( t.getAttribute( 'POSITION' ) );
-			if ( e.sections.connectivity !== undefined ) this._addDef( context, { type: 'SCALAR', componentType: p.getIndices().getComponentType(), count: p.getIndices().getCount() }, p.getIndices() );
+			if ( e.sections.connectivity !== undefined ) {
+
+				const d = { type: 'SCALAR', componentType: p.getIndices().getComponentType(), count: p.getIndices().getCount() };
+				if ( fallback ) fallbackView( fallbackViews, d, p.getIndices().getArray(), 34963 );
+				this._addDef( context, d, p.getIndices() );
+
+			}
 
 		}
 
 		for ( const c of clips ) {
 
 			const out = c.sampler.getOutput();
-			this._addDef( context, { type: 'SCALAR', componentType: 5126, count: out.getCount() }, out );
+			if ( context.accessorIndexMap.has( out ) ) continue;
+			const d = { type: 'SCALAR', componentType: 5126, count: out.getCount() };
+			if ( fallback ) fallbackView( fallbackViews, d, out.getArray() );
+			this._addDef( context, d, out );
 
 		}
 
@@ -909,8 +948,8 @@ export class EXTMorphPCACompression extends Extension {
 		} );
 		const s = e.sections;
 		const kinds = [ 'header', ...( s.connectivity !== undefined ? [ 'connectivity' ] : [] ), 'basis', 'grouping', 'coarse', ...s.levels.map( () => 'level' ) ];
-		const sectionViews = stream.sections.map( ( bytes, i ) => ( { kind: kinds[ i ], level: kinds[ i ] === 'level', bytes } ) );
-		return { mesh, json: e, clips, dataViews, sectionViews, vertexMapDefs, kept: true, weights: null, nodeWeights: false };
+		const sectionViews = stream.sections.map( ( bytes, i ) => sectionView( kinds[ i ], bytes ) );
+		return { mesh, json: e, clips, dataViews, sectionViews, fallbackViews, vertexMapDefs, kept: true, weights: null, fallback };
 
 	}
 
@@ -994,7 +1033,8 @@ export class EXTMorphPCACompression extends Extension {
 		// The triangles go into the stream when the form allows it (gltf_write.cpp): one
 		// primitive, no welding, every other attribute its own and plain, indices its own.
 		const p0 = prims[ 0 ].prim;
-		let inStream = ! o.keepVertexOrder && prims.length === 1 && V === gltfVertices;
+		const fallback = Boolean( o.fallback );
+		let inStream = ! fallback && ! o.keepVertexOrder && prims.length === 1 && V === gltfVertices;
 		for ( const s of p0.listSemantics() ) {
 
 			if ( s === 'POSITION' ) continue;
@@ -1039,14 +1079,16 @@ export class EXTMorphPCACompression extends Extension {
 		const K = r.basisCount;
 		const TT = 3 * K + 3;
 		const q = decoded.quantized;
-		const dataViews = [];
+		const dataViews = [], fallbackViews = [];
 		const primDefs = [];
 		prims.forEach( ( p, pi ) => {
 
 			const map = maps[ pi ];
 			const base = basePositions( ranges, map, form.offset );
 			const bb = bounds3( base );
-			const pos = this._addDef( context, { type: 'VEC3', componentType: 5126, count: map.length, min: bb.min.map( shortFloat ), max: bb.max.map( shortFloat ) }, p.prim.getAttribute( 'POSITION' ) );
+			const posDef = { type: 'VEC3', componentType: 5126, count: map.length, min: bb.min.map( shortFloat ), max: bb.max.map( shortFloat ) };
+			if ( fallback ) fallbackView( fallbackViews, posDef, base, 34962 );
+			const pos = this._addDef( context, posDef, p.prim.getAttribute( 'POSITION' ) );
 			const targets = [];
 			for ( let t = 0; t < TT; t ++ ) {
 
@@ -1063,7 +1105,16 @@ export class EXTMorphPCACompression extends Extension {
 				const min = [ 0, 0, 0 ], max = [ 0, 0, 0 ];
 				min[ axis ] = shortFloat( lo ) + 0;
 				max[ axis ] = shortFloat( hi ) + 0;
-				targets.push( this._addDef( context, { type: 'VEC3', componentType: 5126, count: map.length, min, max } ) );
+				const def = { type: 'VEC3', componentType: 5126, count: map.length, min, max };
+				if ( fallback ) {
+
+					const data = new Float32Array( map.length * 3 );
+					for ( let j = 0; j < map.length; j ++ ) data[ j * 3 + axis ] = t < 3 * K ? q[ map[ j ] * K + Math.floor( t / 3 ) ] * Math.pow( 2, form.exponent[ axis ] ) : form.scale[ axis ];
+					fallbackView( fallbackViews, def, data, 34962 );
+
+				}
+
+				targets.push( this._addDef( context, def ) );
 
 			}
 
@@ -1101,7 +1152,13 @@ export class EXTMorphPCACompression extends Extension {
 			primDefs.push( { pos, targets, indices } );
 
 		} );
-		const clipOut = clipData.map( ( c ) => this._addDef( context, { type: 'SCALAR', componentType: 5126, count: c.times.length * TT }, c.sampler.getOutput() ) );
+		const clipOut = clipData.map( ( c ) => {
+
+			const def = { type: 'SCALAR', componentType: 5126, count: c.times.length * TT };
+			if ( fallback ) fallbackView( fallbackViews, def, clipWeights( decoded.mean, decoded.basis, K, F, decoded.info.coefficientStep, c.firstFrame, c.times.length, { offset: form.offset, scale: form.scale, exponent: form.exponent } ) );
+			return this._addDef( context, def, c.sampler.getOutput() );
+
+		} );
 		const vertexMapDefs = maps.map( ( map, i ) => {
 
 			let identity = true;
@@ -1110,7 +1167,7 @@ export class EXTMorphPCACompression extends Extension {
 
 		} );
 		const s = { header: 0 };
-		const sectionViews = r.sections.map( ( sec ) => ( { kind: sec.kind.toLowerCase(), level: sec.kind === 'LEVEL', bytes: sec.bytes } ) );
+		const sectionViews = r.sections.map( ( sec ) => sectionView( sec.kind.toLowerCase(), sec.bytes ) );
 		const features = [];
 		if ( decoded.info.hasConnectivity ) features.push( 'connectivity' );
 		if ( decoded.info.hasStaticTables ) features.push( 'staticTables' );
@@ -1124,7 +1181,23 @@ export class EXTMorphPCACompression extends Extension {
 			decodedForm: { baseOffset: form.offset.map( shortFloat ), meanScale: form.scale.map( shortFloat ), basisExponent: form.exponent.slice() },
 		};
 		const rest = Array.from( restWeights( K, parseForm( json.decodedForm ) ), ( x ) => shortFloat( x ) + 0 );
-		return { mesh, json, clips: clipData, dataViews, sectionViews, vertexMapDefs, kept: false, primDefs, clipOut, weights: rest, stats: r, inStream };
+		return { mesh, json, clips: clipData, dataViews, sectionViews, fallbackViews, vertexMapDefs, kept: false, primDefs, clipOut, weights: rest, stats: r, inStream, fallback };
+
+	}
+
+	// The fallback marker (spec 8.3) on the buffer, when the fallback views are its last bytes
+	// (another extension's views after them, and there is no marker: it is optional).
+	_markFallback( context, plans ) {
+
+		const json = context.jsonDoc.json;
+		const mine = new Set( plans.flatMap( ( p ) => p.fallbackViews.map( ( v ) => context.otherBufferViewsIndexMap.get( v.bytes ) ) ) );
+		if ( mine.size === 0 ) return;
+		const buffer = json.bufferViews[ [ ...mine ][ 0 ] ].buffer;
+		const offset = Math.min( ...[ ...mine ].map( ( i ) => json.bufferViews[ i ].byteOffset ) );
+		const clean = json.bufferViews.every( ( v, i ) => v.buffer !== buffer || mine.has( i ) || ( v.byteOffset || 0 ) + v.byteLength <= offset );
+		if ( ! clean ) return;
+		const b = json.buffers[ buffer ];
+		b.extensions = { ...( b.extensions || {} ), [ NAME ]: { fallbackByteOffset: offset } };
 
 	}
 
@@ -1139,6 +1212,15 @@ export class EXTMorphPCACompression extends Extension {
 			const meshDef = json.meshes[ context.meshIndexMap.get( plan.mesh ) ];
 			for ( const v of plan.dataViews ) if ( v.target ) json.bufferViews[ viewIndex( v.bytes ) ].target = v.target;
 			for ( const v of plan.dataViews ) if ( v.defs ) for ( const d of v.defs ) d.bufferView = viewIndex( v.bytes );
+			for ( const v of plan.fallbackViews ) {
+
+				const i = viewIndex( v.bytes );
+				for ( const d of v.defs ) d.bufferView = i;
+				if ( v.target ) json.bufferViews[ i ].target = v.target;
+
+			}
+
+			for ( const v of plan.sectionViews ) json.bufferViews[ viewIndex( v.bytes ) ].byteLength = v.length;
 			for ( const vm of plan.vertexMapDefs ) if ( vm ) vm.def.bufferView = viewIndex( vm.view.bytes );
 			const e = JSON.parse( JSON.stringify( plan.json ) );
 			const sv = plan.sectionViews.map( ( v ) => viewIndex( v.bytes ) );
@@ -1216,6 +1298,13 @@ export class EXTMorphPCACompression extends Extension {
 				if ( json[ k ] && json[ k ].length === 0 ) delete json[ k ];
 
 			}
+
+		} else if ( plans.every( ( p ) => p.fallback ) ) {
+
+			// The fallback form (spec 7): every decoded-form accessor has its data; not required.
+			if ( json.extensionsRequired ) json.extensionsRequired = json.extensionsRequired.filter( ( n ) => n !== NAME );
+			if ( json.extensionsRequired && json.extensionsRequired.length === 0 ) delete json.extensionsRequired;
+			this._markFallback( context, plans );
 
 		} else {
 

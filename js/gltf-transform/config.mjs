@@ -2,7 +2,7 @@
 // command reads and writes EXT_morph_pca_compression, and two commands are added:
 //
 //   gltf-transform morphpack IN OUT [--target-kg X | --max-error X | --basis K [--step S]]
-//                  [--levels N] [--fast-decode] [--keep-vertex-order] --config config.mjs
+//                  [--levels N] [--fast-decode] [--keep-vertex-order] [--fallback] --config config.mjs
 //   gltf-transform unmorphpack IN OUT --config config.mjs      (the decoded form, no stream)
 //
 // A config's `dependencies` replace the CLI's defaults, so Draco's and meshoptimizer's modules
@@ -90,6 +90,7 @@ export default {
 			.option( '--levels <n>', 'At most n decimation levels', { validator: number( 'levels', true ) } )
 			.option( '--fast-decode', 'Static-table coding (bitstream 1.2)', { default: false } )
 			.option( '--keep-vertex-order', 'Keep the vertex order and plain indices', { default: false } )
+			.option( '--fallback', 'Also write the decoded animation in buffer views, for loaders without the extension', { default: false } )
 			.action( ( { args, options, logger } ) => {
 
 				const o = {};
@@ -100,6 +101,7 @@ export default {
 				if ( options.levels !== undefined ) o.levels = options.levels;
 				if ( options.fastDecode ) o.fastDecode = true;
 				if ( options.keepVertexOrder ) o.keepVertexOrder = true;
+				if ( options.fallback ) o.fallback = true;
 				return named( args.input, Session.create( io, logger, args.input, args.output ).transform( morphpack( o ) ) );
 
 			} );

@@ -19,6 +19,9 @@ export interface MorphpackOptions {
   fastDecode?: boolean;
   /** Keep the vertex order and plain indices (no CONNECTIVITY section). */
   keepVertexOrder?: boolean;
+  /** Also write the decoded form in buffer views (after the sections, with the fallback marker),
+   * for loaders without the extension; the extension is then not required. */
+  fallback?: boolean;
 }
 
 /** A damaged or unsupported file; `field` names the glTF field at fault. */

@@ -18,12 +18,12 @@ import { MorphpackEncoder } from './encoder.js';
 export { EXTMorphPCACompression, EXT_MORPH_PCA_COMPRESSION, MorphPCAStream, MorphpackFileError } from './EXTMorphPCACompression.js';
 export { MorphpackEncoder, MorphpackEncodeError } from './encoder.js';
 
-const PACK_OPTIONS = [ 'targetKG', 'maxError', 'basis', 'step', 'levels', 'fastDecode', 'keepVertexOrder' ];
+const PACK_OPTIONS = [ 'targetKG', 'maxError', 'basis', 'step', 'levels', 'fastDecode', 'keepVertexOrder', 'fallback' ];
 
 /**
  * Compresses every morph-animated mesh of the document with EXT_morph_pca_compression when it
  * is written (the options of `morphpack pack`: targetKG | maxError | basis (+ step), levels,
- * fastDecode, keepVertexOrder). The IO must have 'morphpack.encoder' and 'morphpack.decoder'
+ * fastDecode, keepVertexOrder, fallback). The IO must have 'morphpack.encoder' and 'morphpack.decoder'
  * registered. A mesh read compressed and left unchanged keeps its stream.
  */
 export function morphpack( options = {} ) {
@@ -37,7 +37,7 @@ export function morphpack( options = {} ) {
 	const transform = async ( document ) => {
 
 		await MorphpackEncoder.ready;
-		document.createExtension( EXTMorphPCACompression ).setRequired( true ).setEncoderOptions( options );
+		document.createExtension( EXTMorphPCACompression ).setRequired( ! options.fallback ).setEncoderOptions( options );
 
 	};
 

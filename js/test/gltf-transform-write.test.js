@@ -67,6 +67,44 @@ test( 'an untouched mesh keeps its sections; a changed one is encoded again and 
 
 } );
 
+test( 'with fallback, an untouched mesh keeps its sections and gets its decoded form in buffer views, after them', async () => {
+
+	const file = join( REPO, 'spec/examples/sample-fallback.gltf' );
+	const doc = await io.read( file );
+	doc.getRoot().listExtensionsUsed().find( ( e ) => e.extensionName === 'EXT_morph_pca_compression' ).setRequired( false ).setEncoderOptions( { fallback: true } );
+	const bytes = await io.writeBinary( doc );
+	const json = parseGltf( bytes ).json;
+	assert.equal( json.extensionsRequired, undefined, 'not required' );
+	const marker = json.buffers[ 0 ].extensions.EXT_morph_pca_compression.fallbackByteOffset;
+	const streamsOf = ( b ) => morphStreams( parseGltf( b ) ).map( ( s ) => [ s.header, ...s.sections ].map( ( x ) => Buffer.from( x ) ) );
+	assert.deepEqual( streamsOf( bytes ), streamsOf( await io.writeBinary( await io.read( file ) ) ) );
+	// A reader without the extension sees the decoded form that the extension decodes.
+	const plain = await new NodeIO().readBinary( bytes );
+	const decoded = await io.read( file );
+	const a = plain.getRoot().listMeshes()[ 0 ].listPrimitives()[ 0 ], b = decoded.getRoot().listMeshes()[ 0 ].listPrimitives()[ 0 ];
+	assert.deepEqual( a.getAttribute( 'POSITION' ).getArray(), b.getAttribute( 'POSITION' ).getArray() );
+	a.listTargets().forEach( ( t, i ) => assert.deepEqual( t.getAttribute( 'POSITION' ).getArray(), b.listTargets()[ i ].getAttribute( 'POSITION' ).getArray() ) );
+	// Every decoded-form view starts at or after the marker; the sections before it.
+	const s = json.meshes[ 0 ].extensions.EXT_morph_pca_compression.sections;
+	for ( const v of [ s.header, s.connectivity, s.basis, s.grouping, s.coarse, ...s.levels ].filter( ( x ) => x !== undefined ) ) assert.ok( json.bufferViews[ v ].byteOffset + json.bufferViews[ v ].byteLength <= marker );
+	const prim = json.meshes[ 0 ].primitives[ 0 ];
+	for ( const acc of [ prim.attributes.POSITION, ...prim.targets.map( ( t ) => t.POSITION ) ] ) assert.ok( json.bufferViews[ json.accessors[ acc ].bufferView ].byteOffset >= marker );
+
+} );
+
+test( 'with fallback, a stream with CONNECTIVITY is encoded again with plain indices (spec 4: no fallback form)', async () => {
+
+	const doc = await io.read( join( REPO, 'spec/examples/sample-required.gltf' ) );
+	doc.getRoot().listExtensionsUsed().find( ( e ) => e.extensionName === 'EXT_morph_pca_compression' ).setRequired( false ).setEncoderOptions( { fallback: true } );
+	const json = parseGltf( await io.writeBinary( doc ) ).json;
+	const e = json.meshes[ 0 ].extensions.EXT_morph_pca_compression;
+	assert.equal( e.sections.connectivity, undefined );
+	assert.deepEqual( e.streamFeatures, [] );
+	assert.equal( json.extensionsRequired, undefined );
+	assert.ok( json.accessors[ json.meshes[ 0 ].primitives[ 0 ].indices ].bufferView !== undefined, 'plain indices' );
+
+} );
+
 test( 'a document without a morph animation writes no extension', async () => {
 
 	const doc = new Document();

@@ -14,7 +14,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, readdirSync, readFileSync, statSync, rmSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readdirSync, readFileSync, statSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { NodeIO } from '@gltf-transform/core';
@@ -277,7 +277,7 @@ test( 'compressing every shared model and sequence through the extension: valid,
 
 } );
 
-test( 'other options of pack: --max-error, --basis, --levels, --fast-decode, --keep-vertex-order give what pack gives', { skip, timeout: 10 * 60 * 1000 }, async ( t ) => {
+test( 'other options of pack: --max-error, --basis, --levels, --fast-decode, --keep-vertex-order, --fallback give what pack gives', { skip, timeout: 10 * 60 * 1000 }, async ( t ) => {
 
 	const source = join( tmp, 'vellum-opts', 'vellum_drape.gltf' );
 	await writeSource( source, 'vellum_drape', 0, 30 );
@@ -287,6 +287,7 @@ test( 'other options of pack: --max-error, --basis, --levels, --fast-decode, --k
 		[ { levels: 2 }, [ '--levels', '2' ] ],
 		[ { fastDecode: true }, [ '--fast-decode' ] ],
 		[ { keepVertexOrder: true }, [ '--keep-vertex-order' ] ],
+		[ { fallback: true }, [ '--fallback' ] ],
 	];
 	for ( const [ options, args ] of cases ) {
 
@@ -303,6 +304,17 @@ test( 'other options of pack: --max-error, --basis, --levels, --fast-decode, --k
 			assert.equal( mine.sections.connectivity !== undefined, theirs.sections.connectivity !== undefined, 'connectivity in the stream' );
 			const a = bytes.byteLength, b = statSync( native ).size;
 			assert.ok( Math.abs( a / b - 1 ) <= 0.02, `${a} bytes, pack ${b}` );
+			const json = parseGltf( bytes ).json;
+			assert.equal( ( json.extensionsRequired || [] ).includes( 'EXT_morph_pca_compression' ), ! options.fallback, 'required exactly without the fallback' );
+			if ( options.fallback ) {
+
+				// The fallback marker (spec 8.3); morphpack-validate checks where it points (R28).
+				assert.ok( Number.isInteger( json.buffers[ 0 ].extensions?.EXT_morph_pca_compression?.fallbackByteOffset ), 'fallback marker' );
+				const out = join( tmp, 'opt-fallback-ext.glb' );
+				writeFileSync( out, bytes );
+				validate( out );
+
+			}
 
 		} );
 
