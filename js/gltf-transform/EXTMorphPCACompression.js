@@ -612,7 +612,7 @@ function weld( prims, T ) {
 
 	const index = new Map();
 	const key = new Float32Array( 3 * ( T + 1 ) );
-	const keyBytes = new Uint8Array( key.buffer );
+	const keyChars = new Uint16Array( key.buffer ); // the key as a string, in Node and browsers
 	const maps = [];
 	const representative = [];
 	let count = 0, global = 0;
@@ -623,7 +623,8 @@ function weld( prims, T ) {
 
 			for ( let a = 0; a < 3; a ++ ) key[ a ] = p.base[ v * 3 + a ] + 0; // -0 -> +0
 			for ( let t = 0; t < T; t ++ ) for ( let a = 0; a < 3; a ++ ) key[ 3 * ( t + 1 ) + a ] = p.delta[ t ][ v * 3 + a ] + 0;
-			const k = Buffer.from( keyBytes ).toString( 'latin1' );
+			let k = '';
+			for ( let i = 0; i < keyChars.length; i += 4096 ) k += String.fromCharCode.apply( null, keyChars.subarray( i, i + 4096 ) );
 			let id = index.get( k );
 			if ( id === undefined ) {
 
