@@ -72,6 +72,9 @@ function packedFiles() {
 
 	}
 
+	out.push( [ 'MorphStressTest-blender-reexport', cached( 'MorphStressTest-blender-default.glb', [ 'pack', join( SHARED, 'gltf/MorphStressTest-blender-reexport/MorphStressTest.gltf' ) ] ) ] );
+	// No animation: pack passes it through uncompressed; so does the extension.
+	out.push( [ 'MorphPrimitivesTest', cached( 'MorphPrimitivesTest-default.glb', [ 'pack', sampleSource( 'MorphPrimitivesTest' ) ] ) ] );
 	out.push( [ 'dance_mesh --fast-decode --levels 2', cached( 'dance_mesh-fast.glb', [ 'pack', join( SHARED, 'small-off/dance_mesh' ), '--fast-decode', '--levels', '2' ] ) ] );
 	out.push( [ 'dog_mesh --fallback', cached( 'dog_mesh-fallback.glb', [ 'pack', join( SHARED, 'small-off/dog_mesh' ), '--fallback' ] ) ] );
 	return out;
