@@ -31,11 +31,13 @@
 #include <string>
 #include <vector>
 
-#include "common/basis_coder.h"
-#include "common/bitstream.h"
-#include "common/crc32.h"
-#include "common/range_coder.h"
-#include "common/static_coder.h"
+#include "bitstream/crc32.h"
+#include "bitstream/section_decoder.h"
+#include "bitstream/section_encoder.h"
+#include "coding/basis_decoder.h"
+#include "decimation/decimation_mesh.h"
+#include "entropy/range_encoder.h"
+#include "entropy/static_encoder.h"
 #include "conformance/stream_writer.hpp"
 #include "conformance/vectors.hpp"
 #include "morphpack/encoder.hpp"

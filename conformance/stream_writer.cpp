@@ -2,11 +2,15 @@
 
 #include <memory>
 
-#include "common/bitstream.h"
-#include "common/coefficient_coder.h"
-#include "common/connectivity_coder.h"
-#include "common/range_coder.h"
-#include "common/static_coder.h"
+#include "bitstream/section_encoder.h"
+#include "coding/basis_encoder.h"
+#include "coding/coefficient_model.h"
+#include "coding/connectivity_encoder.h"
+#include "coding/grouping_shared.h"
+#include "entropy/range_encoder.h"
+#include "entropy/static_encoder.h"
+#include "prediction/coarse_prediction.h"
+#include "prediction/level_prediction.h"
 
 namespace morphpack {
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "common/basis_coder.h"
-#include "common/topology.h"
+#include "coding/basis_shared.h"
+#include "decimation/decimation_mesh.h"
 #include "morphpack/types.hpp"
 
 namespace morphpack {

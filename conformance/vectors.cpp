@@ -101,11 +101,13 @@ Status ComputeExpectation(const std::vector<uint8_t>& container, VectorExpectati
 #include <map>
 #include <set>
 
-#include "common/basis_coder.h"
-#include "common/bitstream.h"
-#include "common/coefficient_coder.h"
-#include "common/range_coder.h"
-#include "common/topology.h"
+#include "bitstream/section_decoder.h"
+#include "coding/basis_decoder.h"
+#include "coding/coefficient_model.h"
+#include "coding/grouping_shared.h"
+#include "entropy/range_decoder.h"
+#include "prediction/coarse_prediction.h"
+#include "prediction/level_prediction.h"
 
 namespace morphpack {
 

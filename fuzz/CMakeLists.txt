@@ -12,7 +12,7 @@ set(_fuzz_libs_fuzz_container morphpack_decoder)
 set(_fuzz_libs_fuzz_sections morphpack_encoder morphpack_io)
 set(_fuzz_libs_fuzz_obj_off morphpack_io)
 set(_fuzz_libs_fuzz_roundtrip morphpack_encoder morphpack_metrics)
-set(_fuzz_libs_fuzz_connectivity morphpack_decoder)
+set(_fuzz_libs_fuzz_connectivity morphpack_encoder)
 
 foreach(t IN LISTS MORPHPACK_FUZZ_TARGETS)
   add_executable(${t} ${t}.cpp)
@@ -51,6 +51,6 @@ add_test(NAME fuzz_regressions COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/r
 
 # Containers made to cost the decoder time (findings F1, F2 in fuzz/README.md).
 add_executable(make_fuzz_hostile make_hostile.cpp)
-target_link_libraries(make_fuzz_hostile PRIVATE morphpack_decoder)
+target_link_libraries(make_fuzz_hostile PRIVATE morphpack_encoder)
 target_include_directories(make_fuzz_hostile PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_options(make_fuzz_hostile PRIVATE ${MORPHPACK_WARNINGS})

@@ -1,7 +1,7 @@
 // Seeds of fuzz_connectivity (see fuzz_connectivity.cpp for the input layout): triangle lists
 // built here (grids with holes and flips, a closed octahedron, two components, a fan, a
 // non-manifold "book", degenerate and duplicate triangles), each both as a round-trip input
-// and, coded by EncodeConnectivity, as a decode input. Needs only morphpack_decoder.
+// and, coded by EncodeConnectivity, as a decode input. Needs morphpack_encoder (EncodeConnectivity).
 #pragma once
 
 #include <cstdint>
@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "common/connectivity_coder.h"
+#include "coding/connectivity_encoder.h"
 
 namespace morphpack_fuzz {
 

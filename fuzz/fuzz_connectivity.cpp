@@ -21,7 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "common/connectivity_coder.h"
+#include "coding/connectivity_decoder.h"
+#include "coding/connectivity_encoder.h"
 #include "fuzz_query.h"
 
 namespace {

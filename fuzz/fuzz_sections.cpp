@@ -18,7 +18,7 @@
 #include <memory>
 #include <vector>
 
-#include "common/bitstream.h"
+#include "bitstream/section_encoder.h"
 #include "fuzz_query.h"
 #include "morphpack/morphpack.h"
 #include "seed_streams.h"

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "common/bitstream.h"
+#include "bitstream/section_encoder.h"
 
 using namespace morphpack;
 

@@ -42,7 +42,7 @@ out_wasm=js/morphpack_decoder.wasm
 out_js=js/morphpack_decoder_wasm.js
 # The WebAssembly-only glue: operator new that traps instead of returning null (see the file).
 shim=(lib/wasm/allocation.cpp)
-inputs=(lib/CMakeLists.txt scripts/build-wasm.sh lib/include/morphpack/morphpack.h lib/src/common/*.h "${sources[@]/#/lib/}" "${shim[@]}")
+inputs=(lib/CMakeLists.txt scripts/build-wasm.sh lib/include/morphpack/morphpack.h lib/src/*/*.h "${sources[@]/#/lib/}" "${shim[@]}")
 if [ "${MORPHPACK_WASM_FORCE:-0}" != 1 ] && [ -f "$out_wasm" ] && [ -f "$out_js" ]; then
   stale=0
   for f in "${inputs[@]}"; do

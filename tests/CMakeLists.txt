@@ -15,7 +15,7 @@ function(morphpack_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-# Codec (lib/src/common, lib/src/decoder, lib/src/encoder)
+# Codec (lib/src: bitstream, entropy, decimation, prediction, coding, decoder, encoder)
 morphpack_test(test_codec test_range_coder.cpp test_topology.cpp test_codec_roundtrip.cpp
                test_decoder_robustness.cpp test_connectivity.cpp test_static_coder.cpp)
 target_link_libraries(test_codec PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
@@ -33,6 +33,14 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release" AND TARGET make_vectors)
                    $<TARGET_FILE:make_vectors> ${CMAKE_CURRENT_BINARY_DIR}/regenerated_vectors
                    ${PROJECT_SOURCE_DIR}/conformance/vectors)
 endif()
+
+# A loader's build: links morphpack_decoder alone (no GoogleTest, no encoder, no Eigen) and
+# decodes the committed conformance vectors with only the public headers.
+add_executable(test_decoder_only test_decoder_only.cpp)
+target_link_libraries(test_decoder_only PRIVATE morphpack_decoder)
+target_compile_options(test_decoder_only PRIVATE ${MORPHPACK_WARNINGS})
+add_test(NAME DecoderOnly.DecodesContainersAndNamesTheDamagedSection
+         COMMAND test_decoder_only ${PROJECT_SOURCE_DIR}/conformance/vectors)
 
 # Frame-sequence I/O and metrics (lib/src/io, lib/src/metrics)
 morphpack_test(test_io_metrics test_io.cpp test_point_cache.cpp test_metrics.cpp)

@@ -12,7 +12,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "common/connectivity_coder.h"
+#include "coding/connectivity_decoder.h"
+#include "coding/connectivity_encoder.h"
 #include "mesh_fixtures.h"
 #include "morphpack/io.hpp"
 

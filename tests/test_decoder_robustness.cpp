@@ -6,10 +6,10 @@
 #include <memory>
 #include <random>
 
-#include "common/bitstream.h"
-#include "common/coefficient_coder.h"
-#include "common/crc32.h"
-#include "common/range_coder.h"
+#include "bitstream/crc32.h"
+#include "bitstream/section_encoder.h"
+#include "coding/grouping_shared.h"
+#include "entropy/range_encoder.h"
 #include "morphpack/encoder.hpp"
 #include "morphpack/io.hpp"
 #include "morphpack/morphpack.h"

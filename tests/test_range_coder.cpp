@@ -3,9 +3,11 @@
 
 #include <random>
 
-#include "common/bitstream.h"
-#include "common/crc32.h"
-#include "common/range_coder.h"
+#include "bitstream/crc32.h"
+#include "bitstream/section_decoder.h"
+#include "bitstream/section_encoder.h"
+#include "entropy/range_decoder.h"
+#include "entropy/range_encoder.h"
 #include "morphpack/morphpack.h"
 
 using namespace morphpack;

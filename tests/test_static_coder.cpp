@@ -7,9 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "common/bitstream.h"
-#include "common/crc32.h"
-#include "common/static_coder.h"
+#include "bitstream/crc32.h"
+#include "bitstream/section_decoder.h"
+#include "entropy/static_decoder.h"
+#include "entropy/static_encoder.h"
 #include "morphpack/encoder.hpp"
 #include "morphpack/io.hpp"
 #include "morphpack/metrics.hpp"

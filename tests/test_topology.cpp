@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <set>
 
-#include "common/topology.h"
+#include "decimation/coarse_traversal.h"
 #include "mesh_fixtures.h"
 
 using namespace morphpack;

@@ -6,7 +6,8 @@
 // keeps every interval at least 1/32768 wide without a clamp.
 //
 //   multisymbol_study STREAM [RATE0 RATE1 RATE2]
-#include "common/range_coder.h"
+#include "entropy/range_decoder.h"
+#include "entropy/range_encoder.h"
 #include <chrono>
 #include <cstdio>
 #include <cstdint>

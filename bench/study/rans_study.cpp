@@ -5,7 +5,8 @@
 // symbol plus 16 per table. Prints sizes and the best of 9 decode times (tokens only).
 //
 //   rans_study STREAM [MODE]   MODE 0: the 768 contexts, 1: kind x class x nb, 2: class x nb
-#include "common/range_coder.h"
+#include "entropy/range_decoder.h"
+#include "entropy/range_encoder.h"
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "morphpack/decoder.hpp"  // EncodedSection; DecodeContainer and DecodeSections
 #include "morphpack/types.hpp"
 
 namespace morphpack {
@@ -71,21 +72,6 @@ struct EncoderOptions {
   void* progress_user = nullptr;
 };
 
-enum class SectionKind : uint8_t {
-  kHeader = 1,
-  kBasis = 2,
-  kGrouping = 3,
-  kCoarse = 4,
-  kLevel = 5,
-  kConnectivity = 6,
-};
-
-struct EncodedSection {
-  SectionKind kind;
-  uint32_t level = 0;  // kLevel: the decimation step it refines (n..1)
-  std::vector<uint8_t> bytes;
-};
-
 struct EncodeStats {
   uint32_t basis_count = 0;
   uint32_t level_count = 0;
@@ -134,13 +120,5 @@ DynamicMesh RenumberVertices(const DynamicMesh& mesh, const std::vector<uint32_t
 // The standalone container (spec A.10): triangles (version 1, or none in version 2 when the
 // stream has its CONNECTIVITY section) and all sections in one buffer.
 std::vector<uint8_t> PackContainer(const DynamicMesh& mesh, const EncodeResult& result);
-
-// Decodes a container (or, given the sections and triangles, a stream) back into a dynamic
-// mesh; levels < 0 decodes all. Convenience over the C API. A stream with a CONNECTIVITY
-// section takes no triangles (pass an empty list); the result is in stream vertex order.
-Status DecodeContainer(const std::vector<uint8_t>& bytes, DynamicMesh* out, int levels = -1);
-Status DecodeSections(const std::vector<EncodedSection>& sections,
-                      const std::vector<uint32_t>& triangles, uint32_t vertex_count,
-                      DynamicMesh* out, int levels = -1);
 
 }  // namespace morphpack

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "morphpack/samples.hpp"  // MakeSampleSequence, declared here before it had its own header
 #include "morphpack/types.hpp"
 
 namespace morphpack {
@@ -52,10 +53,5 @@ Status ReadPointCacheSequence(const std::string& mesh_path, const std::string& c
 // Writes every frame of `mesh` as a PC2 (start frame 0, one frame per sample) or an MDD
 // (frame times g / fps seconds); atomically.
 Status WritePointCache(const std::string& path, const DynamicMesh& mesh, double fps);
-
-// A generated sequence for samples and tests (no external data): a closed surface, a sheet
-// with a boundary, several components, a non-manifold spot.
-enum class SampleShape { kBlob, kSheet, kComponents, kNonManifold };
-DynamicMesh MakeSampleSequence(SampleShape shape, uint32_t resolution, uint32_t frames);
 
 }  // namespace morphpack

@@ -132,6 +132,15 @@ void mpk_decoder_destroy(mpk_decoder* decoder);
  */
 mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out);
 
+/*
+ * As mpk_decode_container; in addition, unless message is null or message_size is 0, writes
+ * why it failed, NUL-terminated and cut to message_size bytes: the section by position and
+ * name, then the cause ("section 6 (LEVEL 2): residuals end early or are corrupt at vertex
+ * 17"), or the container field at fault. On success the message is "".
+ */
+mpk_result mpk_decode_container_message(const void* data, size_t size, mpk_decoder** out, char* message,
+                                        size_t message_size);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,5 +1,6 @@
-// The decoder behind the C API of morphpack.h: section parsing (spec A.2), basis (A.5),
-// grouping and decimation replay (A.6), coarse traversal (A.7), refinement (A.8).
+// The decoder behind the C API of morphpack.h: the decoder's state, the order of sections
+// (spec A.2), each section handed to its codec (coding/), the queries, and the container
+// (A.10).
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -8,13 +9,19 @@
 #include <string>
 #include <vector>
 
-#include "common/basis_coder.h"
-#include "common/bitstream.h"
-#include "common/coefficient_coder.h"
-#include "common/evaluate.h"
-#include "common/connectivity_coder.h"
-#include "common/range_coder.h"
-#include "common/topology.h"
+#include "bitstream/container_decoder.h"
+#include "bitstream/format.h"
+#include "bitstream/section_decoder.h"
+#include "coding/basis_decoder.h"
+#include "coding/coarse_decoder.h"
+#include "coding/coefficient_model.h"
+#include "coding/connectivity_decoder.h"
+#include "coding/grouping_decoder.h"
+#include "coding/level_decoder.h"
+#include "decimation/coarse_traversal.h"
+#include "decimation/decimation_mesh.h"
+#include "decoder/evaluate.h"
+#include "prediction/level_prediction.h"
 #include "morphpack/morphpack.h"
 
 using namespace morphpack;
@@ -143,104 +150,25 @@ mpk_result AddBasis(mpk_decoder* d, const SectionView& s) {
 
 mpk_result AddGrouping(mpk_decoder* d, const SectionView& s) {
   auto mesh = std::make_unique<DecimationMesh>(d->V(), d->indices.data(), d->indices.size() / 3);
-  std::vector<LevelRecord> levels(d->header.level_count);
-  RangeDecoder dec(s.payload, s.payload_size);
-  BitModel models[kGroupingContexts];
-  for (uint32_t step = 1; step <= d->header.level_count; ++step) {
-    LevelRecord& rec = levels[step - 1];
-    rec.link_offsets.push_back(0);
-    bool ok = RunDecimationStep(mesh.get(), step,
-                                [&](uint32_t, const RemovalPlan& plan) -> int {
-                                  int bit = dec.Decode(&models[GroupingContext(step, plan.cycle.size())]);
-                                  return dec.Failed() ? -1 : bit;
-                                },
-                                &rec);
-    if (!ok) {
-      return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT,
-                  "GROUPING: range-coded data ends early or is corrupt at level " + std::to_string(step));
-    }
-    if (rec.vertices.size() != d->header.level_vertex_counts[step - 1]) {
-      return Fail(d, MPK_ERROR_TOPOLOGY,
-                  "GROUPING: level " + std::to_string(step) + " removes " + std::to_string(rec.vertices.size()) +
-                      " vertices, the header declares " + std::to_string(d->header.level_vertex_counts[step - 1]));
-    }
-  }
-  if (!dec.AtExactEnd()) {
-    return Fail(d, dec.Truncated() ? MPK_ERROR_TRUNCATED : (dec.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING),
-                dec.Failed() ? "GROUPING: range-coded data ends early or is corrupt" : "GROUPING: bytes left after the last level");
-  }
+  std::vector<LevelRecord> levels;
+  std::string msg;
+  const int r = DecodeGrouping(s.payload, s.payload_size, d->header.level_vertex_counts, mesh.get(), &levels, &msg);
+  if (r != MPK_OK) return Fail(d, r, msg);
   d->coarse_order = TraverseCoarse(*mesh);
   d->mesh = std::move(mesh);
   d->levels = std::move(levels);
   return MPK_OK;
 }
 
-// The residuals of one COARSE or LEVEL payload: range-coded with the adaptive contexts
-// (A.4, A.8.4), or static tables (A.16) when the HEADER's flag bit 1 says so. The two
-// sections read their vertices through this, so neither cares which coding it is.
-class ResidualReader {
- public:
-  ResidualReader(bool is_static, const uint8_t* data, size_t size)
-      : static_(is_static), range_(data, is_static ? 0 : size), data_(data), size_(size) {}
-  // Static tables only: reads their tables (A.16.1, A.16.2); MPK_OK or a failure with `why`.
-  int Init(std::string* why) {
-    return static_ ? tables_.Init(data_, size_, CoefficientModel::kStaticContexts, why) : MPK_OK;
-  }
-  bool Read(CoefficientModel* model, int kind, int32_t* r, const int32_t* const* refs, int n) {
-    return static_ ? model->DecodeStatic(&tables_, r, refs, n) : model->Decode(&range_, kind, r, refs, n);
-  }
-  // After a failed Read: its result code and words.
-  int Error(std::string* why) const {
-    if (static_) return tables_.Error(why);
-    *why = "residuals end early or are corrupt";
-    return range_.Truncated() ? MPK_ERROR_TRUNCATED : MPK_ERROR_CORRUPT;
-  }
-  // The end-of-section rule (A.4-4, or A.16-6 and A.16-7).
-  int Finish(std::string* why) const {
-    if (static_) return tables_.Finish(why);
-    if (range_.AtExactEnd()) return MPK_OK;
-    *why = range_.Failed() ? "range-coded data ends early or is corrupt" : "bytes left after the last vertex";
-    return range_.Truncated() ? MPK_ERROR_TRUNCATED : (range_.Corrupt() ? MPK_ERROR_CORRUPT : MPK_ERROR_TRAILING);
-  }
-
- private:
-  bool static_;
-  RangeDecoder range_;
-  StaticDecoder tables_;
-  const uint8_t* data_;
-  size_t size_;
-};
-
 mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
   const uint32_t K = d->K();
   std::vector<int32_t> q(size_t(d->V()) * K, 0), res(size_t(d->V()) * K, 0);
-  ResidualReader reader(d->header.has_static_tables(), s.payload, s.payload_size);
-  std::string why;
-  if (const int e = reader.Init(&why)) return Fail(d, e, "COARSE: " + why);
-  auto model_ptr = std::make_unique<CoefficientModel>(CoefficientClasses(d->qbasis.steps));
-  CoefficientModel& model = *model_ptr;
-  std::vector<int64_t> pred(K);
-  std::vector<const int32_t*> refs;
-  for (const CoarseStep& step : d->coarse_order.steps) {
-    const uint32_t* ref_ids = d->coarse_order.Refs(step);
-    PredictCoarse(step, ref_ids, q.data(), K, pred.data());
-    CoarseRefs(step, ref_ids, res.data(), K, &refs);
-    int32_t* r = res.data() + size_t(step.vertex) * K;
-    if (!reader.Read(&model, kResidualCoarse, r, refs.data(), int(refs.size()))) {
-      const int e = reader.Error(&why);
-      return Fail(d, e, "COARSE: " + why + " at vertex " + std::to_string(step.vertex));
-    }
-    int32_t* out = q.data() + size_t(step.vertex) * K;
-    for (uint32_t k = 0; k < K; ++k) {
-      int64_t v = pred[k] + r[k];
-      if (v > kMaxQuantized || v < -kMaxQuantized) {
-        return Fail(d, MPK_ERROR_CORRUPT, "COARSE: coefficient out of range at vertex " + std::to_string(step.vertex));
-      }
-      out[k] = int32_t(v);
-    }
-  }
-  if (const int e = reader.Finish(&why)) return Fail(d, e, "COARSE: " + why);
-  d->model = std::move(model_ptr);
+  auto model = std::make_unique<CoefficientModel>(CoefficientClasses(d->qbasis.steps));
+  std::string msg;
+  const int r = DecodeCoarse(s.payload, s.payload_size, d->header.has_static_tables(), d->coarse_order, K, model.get(),
+                             q.data(), res.data(), &msg);
+  if (r != MPK_OK) return Fail(d, r, msg);
+  d->model = std::move(model);
   d->q = std::move(q);
   d->unrefined_from = d->header.level_count;
   d->residual = std::move(res);
@@ -249,87 +177,156 @@ mpk_result AddCoarse(mpk_decoder* d, const SectionView& s) {
 }
 
 mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
-  const uint32_t K = d->K();
   const uint32_t step = d->header.level_count - d->refined;
   if (s.index != step) {
     return Fail(d, MPK_ERROR_ORDER,
                 "LEVEL: section refines level " + std::to_string(s.index) + ", expected level " + std::to_string(step));
   }
-  const LevelRecord& rec = d->levels[step - 1];
-  if (s.payload_size < 1) return Fail(d, MPK_ERROR_TRUNCATED, "LEVEL " + std::to_string(step) + ": no predictor byte");
-  const int alpha = s.payload[0];
-  if (alpha > kMaxLevelAlpha) {
-    return Fail(d, MPK_ERROR_CORRUPT, "LEVEL " + std::to_string(step) + ": correction " + std::to_string(alpha) + " above 4");
-  }
-  // The mesh this level is re-inserted into: the one after `step` decimation steps.
-  Adjacency coarser;
-  if (alpha != 0) coarser = BuildAdjacency(d->V(), d->mesh->TrianglesAtStep(step));
-  // Decoded in place. The section writes only the rows of the vertices it re-inserts, so
-  // those rows are what a failure restores (the section leaves the decoder as it was).
-  std::vector<int32_t>& q = d->q;
-  std::vector<int32_t>& res = d->residual;
-  std::vector<int32_t> saved_q, saved_res;
-  saved_q.reserve(rec.vertices.size() * K);
-  saved_res.reserve(rec.vertices.size() * K);
-  for (uint32_t v : rec.vertices) {
-    saved_q.insert(saved_q.end(), q.begin() + std::ptrdiff_t(size_t(v) * K), q.begin() + std::ptrdiff_t(size_t(v + 1) * K));
-    saved_res.insert(saved_res.end(), res.begin() + std::ptrdiff_t(size_t(v) * K),
-                     res.begin() + std::ptrdiff_t(size_t(v + 1) * K));
-  }
-  // Restores the rows on every way out but success, an exception (out of memory) included.
-  struct RowGuard {
-    const std::vector<uint32_t>& vertices;
-    const std::vector<int32_t>& saved_q;
-    const std::vector<int32_t>& saved_res;
-    std::vector<int32_t>& q;
-    std::vector<int32_t>& res;
-    uint32_t K;
-    bool committed = false;
-    ~RowGuard() {
-      if (committed) return;
-      for (size_t i = 0; i < vertices.size(); ++i) {
-        std::copy_n(saved_q.data() + i * K, K, q.data() + size_t(vertices[i]) * K);
-        std::copy_n(saved_res.data() + i * K, K, res.data() + size_t(vertices[i]) * K);
-      }
-    }
-  } guard{rec.vertices, saved_q, saved_res, q, res, K};
-  LevelLaplacians laplacians(coarser, q.data(), K, d->V(), rec.links.size());
-  ResidualReader reader(d->header.has_static_tables(), s.payload + 1, s.payload_size - 1);
-  std::string why;
-  if (const int e = reader.Init(&why)) return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why);
-  auto model_ptr = std::make_unique<CoefficientModel>(*d->model);
-  CoefficientModel& model = *model_ptr;
-  std::vector<int64_t> pred(K);
-  std::vector<const int32_t*> refs;
-  const int kind = step == 1 ? kResidualFinest : kResidualLevel;
-  for (size_t i = 0; i < rec.vertices.size(); ++i) {
-    const uint32_t v = rec.vertices[i];
-    const uint32_t* link = rec.links.data() + rec.link_offsets[i];
-    const uint32_t n = rec.link_offsets[i + 1] - rec.link_offsets[i];
-    PredictLevel(link, n, q.data(), K, &laplacians, alpha, pred.data());
-    refs.resize(n);
-    for (uint32_t j = 0; j < n; ++j) refs[j] = res.data() + size_t(link[j]) * K;
-    int32_t* r = res.data() + size_t(v) * K;
-    if (!reader.Read(&model, kind, r, refs.data(), int(n))) {
-      const int e = reader.Error(&why);
-      return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why + " at vertex " + std::to_string(v));
-    }
-    int32_t* out = q.data() + size_t(v) * K;
-    for (uint32_t k = 0; k < K; ++k) {
-      int64_t value = pred[k] + r[k];
-      if (value > kMaxQuantized || value < -kMaxQuantized) {
-        return Fail(d, MPK_ERROR_CORRUPT,
-                    "LEVEL " + std::to_string(step) + ": coefficient out of range at vertex " + std::to_string(v));
-      }
-      out[k] = int32_t(value);
-    }
-  }
-  if (const int e = reader.Finish(&why)) return Fail(d, e, "LEVEL " + std::to_string(step) + ": " + why);
-  guard.committed = true;
-  d->model = std::move(model_ptr);
+  // The model carries over from the previous section; a failed section must not change it.
+  auto model = std::make_unique<CoefficientModel>(*d->model);
+  std::string msg;
+  const int r = DecodeLevel(s.payload, s.payload_size, d->header.has_static_tables(), step, d->levels[step - 1], *d->mesh,
+                            d->V(), d->K(), model.get(), d->q.data(), d->residual.data(), &msg);
+  if (r != MPK_OK) return Fail(d, r, msg);
+  d->model = std::move(model);
   d->unrefined_from = step - 1;
   d->refined++;
   return MPK_OK;
+}
+
+// mpk_decoder_create with the cause of a failure in *message (the C function has no place
+// for it; the container path reports it).
+mpk_result CreateDecoder(const void* header, size_t header_size, const uint32_t* triangles, size_t index_count,
+                         mpk_decoder** out, std::string* message) {
+  if (out == nullptr) return MPK_ERROR_ARGUMENT;
+  *out = nullptr;
+  if (header == nullptr || (triangles == nullptr && index_count != 0)) return MPK_ERROR_ARGUMENT;
+  MPK_TRY {
+    auto d = std::make_unique<mpk_decoder>();
+    int r = ReadHeaderSection(static_cast<const uint8_t*>(header), header_size, &d->header, message);
+    if (r != MPK_OK) return mpk_result(r);
+    // Every vertex could belong to a triangle (spec A.9): ties V to the bytes given.
+    if (uint64_t(d->header.vertex_count) > 3ull * d->header.triangle_count + 3) {
+      *message = "HEADER: " + std::to_string(d->header.vertex_count) + " vertices, more than " +
+                 std::to_string(d->header.triangle_count) + " triangles can reference (spec A.9)";
+      return MPK_ERROR_TOPOLOGY;
+    }
+    if (d->header.has_connectivity()) {
+      // The triangles come from the CONNECTIVITY section (spec A.15); a carrier's list
+      // would be a second, possibly different, truth.
+      if (index_count != 0) {
+        *message = "HEADER: the stream carries its triangles (CONNECTIVITY), yet a triangle list was given";
+        return MPK_ERROR_ARGUMENT;
+      }
+      *out = d.release();
+      return MPK_OK;
+    }
+    if (index_count % 3 != 0 || index_count / 3 != d->header.triangle_count) {
+      *message = "triangles: " + std::to_string(index_count) + " indices for the HEADER's " +
+                 std::to_string(d->header.triangle_count) + " triangles";
+      return MPK_ERROR_TOPOLOGY;
+    }
+    for (size_t i = 0; i < index_count; ++i) {
+      if (triangles[i] >= d->header.vertex_count) {
+        *message = "triangles: index " + std::to_string(i) + " is " + std::to_string(triangles[i]) + ", not below the " +
+                   std::to_string(d->header.vertex_count) + " vertices";
+        return MPK_ERROR_TOPOLOGY;
+      }
+    }
+    d->indices.assign(triangles, triangles + index_count);
+    *out = d.release();
+    return MPK_OK;
+  } MPK_CATCH_BAD_ALLOC {
+    *message = "out of memory";
+    return MPK_ERROR_MEMORY;
+  }
+}
+
+// The section a stream has at position i (0: HEADER), for messages: "LEVEL 2".
+std::string SectionName(const StreamHeader& h, uint32_t i) {
+  if (i == 0) return "HEADER";
+  if (h.has_connectivity()) {
+    if (i == 1) return "CONNECTIVITY";
+    --i;
+  }
+  static const char* const kNames[] = {"HEADER", "BASIS", "GROUPING", "COARSE"};
+  if (i < 4) return kNames[i];
+  return "LEVEL " + std::to_string(h.level_count - (i - 4));
+}
+
+// mpk_decode_container, with the failing section and its cause in *message.
+mpk_result DecodeContainerBytes(const uint8_t* data, size_t size, mpk_decoder** out, std::string* message) {
+  if (out == nullptr) return MPK_ERROR_ARGUMENT;
+  *out = nullptr;
+  if (data == nullptr) {
+    *message = "container: no data";
+    return MPK_ERROR_ARGUMENT;
+  }
+  ContainerView c;
+  if (const int e = ParseContainer(data, size, &c, message)) return mpk_result(e);
+  MPK_TRY {
+    std::vector<uint32_t> indices(c.index_count());
+    for (size_t i = 0; i < indices.size(); ++i) indices[i] = ContainerIndex(c, i);
+    const std::vector<uint32_t>& sizes = c.section_sizes;
+    const uint8_t* p = c.sections;
+    {
+      // A.10-8: the container version and the HEADER's connectivity flag agree.
+      StreamHeader h;
+      std::string msg;
+      int hr = ReadHeaderSection(p, sizes[0], &h, &msg);
+      if (hr != MPK_OK) {
+        *message = "section 0 (HEADER): " + msg;
+        return mpk_result(hr);
+      }
+      if (h.has_connectivity() != (c.version == 2)) {
+        *message = "container: version " + std::to_string(c.version) + (h.has_connectivity() ? " with" : " without") +
+                   " a CONNECTIVITY flag in the HEADER (spec A.10)";
+        return MPK_ERROR_CORRUPT;
+      }
+      if (c.version == 2 && h.triangle_count != c.triangle_count) {
+        *message = "container: " + std::to_string(c.triangle_count) + " triangles, the HEADER declares " +
+                   std::to_string(h.triangle_count);
+        return MPK_ERROR_CORRUPT;
+      }
+    }
+    mpk_decoder* d = nullptr;
+    std::string msg;
+    mpk_result r = CreateDecoder(p, sizes[0], indices.data(), indices.size(), &d, &msg);
+    if (r != MPK_OK) {
+      *message = "section 0 (HEADER): " + msg;
+      return r;
+    }
+    std::unique_ptr<mpk_decoder, void (*)(mpk_decoder*)> guard(d, mpk_decoder_destroy);
+    if (d->header.vertex_count != c.vertex_count) {
+      *message = "container: " + std::to_string(c.vertex_count) + " vertices, the HEADER declares " +
+                 std::to_string(d->header.vertex_count);
+      return MPK_ERROR_CORRUPT;
+    }
+    p += sizes[0];
+    for (uint32_t i = 1; i < sizes.size(); ++i) {
+      r = mpk_decoder_add_section(d, p, sizes[i]);
+      if (r != MPK_OK) {
+        // The section's own message starts with its name when its codec failed; the prefix
+        // says where it is in the file either way.
+        const std::string name = SectionName(d->header, i);
+        std::string detail = d->message;
+        if (detail.compare(0, name.size() + 2, name + ": ") == 0) detail.erase(0, name.size() + 2);
+        *message = "section " + std::to_string(i) + " (" + name + "): " + (detail.empty() ? mpk_result_string(r) : detail);
+        return r;
+      }
+      p += sizes[i];
+    }
+    if (d->sections_done != d->header.section_count()) {
+      *message = "container: " + std::to_string(sizes.size()) + " sections, the HEADER declares " +
+                 std::to_string(d->header.section_count());
+      return MPK_ERROR_TRUNCATED;
+    }
+    *out = guard.release();
+    return MPK_OK;
+  } MPK_CATCH_BAD_ALLOC {
+    *message = "out of memory";
+    return MPK_ERROR_MEMORY;
+  }
 }
 
 }  // namespace
@@ -393,33 +390,8 @@ mpk_result mpk_read_header(const void* header, size_t size, mpk_info* info) {
 
 mpk_result mpk_decoder_create(const void* header, size_t header_size, const uint32_t* triangles,
                               size_t index_count, mpk_decoder** out) {
-  if (out == nullptr) return MPK_ERROR_ARGUMENT;
-  *out = nullptr;
-  if (header == nullptr || (triangles == nullptr && index_count != 0)) return MPK_ERROR_ARGUMENT;
-  MPK_TRY {
-    auto d = std::make_unique<mpk_decoder>();
-    std::string msg;
-    int r = ReadHeaderSection(static_cast<const uint8_t*>(header), header_size, &d->header, &msg);
-    if (r != MPK_OK) return mpk_result(r);
-    // Every vertex could belong to a triangle (spec A.9): ties V to the bytes given.
-    if (uint64_t(d->header.vertex_count) > 3ull * d->header.triangle_count + 3) return MPK_ERROR_TOPOLOGY;
-    if (d->header.has_connectivity()) {
-      // The triangles come from the CONNECTIVITY section (spec A.15); a carrier's list
-      // would be a second, possibly different, truth.
-      if (index_count != 0) return MPK_ERROR_ARGUMENT;
-      *out = d.release();
-      return MPK_OK;
-    }
-    if (index_count % 3 != 0 || index_count / 3 != d->header.triangle_count) return MPK_ERROR_TOPOLOGY;
-    for (size_t i = 0; i < index_count; ++i) {
-      if (triangles[i] >= d->header.vertex_count) return MPK_ERROR_TOPOLOGY;
-    }
-    d->indices.assign(triangles, triangles + index_count);
-    *out = d.release();
-    return MPK_OK;
-  } MPK_CATCH_BAD_ALLOC {
-    return MPK_ERROR_MEMORY;
-  }
+  std::string msg;
+  return CreateDecoder(header, header_size, triangles, index_count, out, &msg);
 }
 
 mpk_result mpk_decoder_add_section(mpk_decoder* d, const void* data, size_t size) {
@@ -568,74 +540,25 @@ mpk_result mpk_decoder_get_indices(const mpk_decoder* d, uint32_t* dst, size_t c
 void mpk_decoder_destroy(mpk_decoder* d) { delete d; }
 
 mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out) {
-  if (out == nullptr) return MPK_ERROR_ARGUMENT;
-  *out = nullptr;
-  if (data == nullptr) return MPK_ERROR_ARGUMENT;
-  ByteReader in(static_cast<const uint8_t*>(data), size);
-  uint8_t magic[4];
-  for (auto& b : magic) {
-    if (!in.U8(&b)) return MPK_ERROR_TRUNCATED;
-  }
-  if (std::memcmp(magic, "MPKC", 4) != 0) return MPK_ERROR_MAGIC;
-  uint32_t version, vertex_count, triangle_count, section_count;
-  if (!in.U32(&version) || !in.U32(&vertex_count) || !in.U32(&triangle_count) || !in.U32(&section_count)) {
-    return MPK_ERROR_TRUNCATED;
-  }
-  // Version 1 stores the triangle list; version 2 (spec A.10) leaves it to the stream's
-  // CONNECTIVITY section.
-  if (version != 1 && version != 2) return MPK_ERROR_VERSION;
-  const uint32_t extra = version == 2 ? 1 : 0;
-  if (section_count < 4 + extra || section_count > 4 + extra + kMaxLevels || triangle_count > kMaxTriangles) {
-    return MPK_ERROR_LIMIT;
-  }
-  const uint64_t index_bytes = version == 1 ? uint64_t(triangle_count) * 12 : 0;
-  std::vector<uint32_t> sizes(section_count);
-  uint64_t total = 0;
-  for (auto& s : sizes) {
-    if (!in.U32(&s)) return MPK_ERROR_TRUNCATED;
-    total += s;
-  }
-  // Declared sizes against the bytes present, before any allocation.
-  if (index_bytes + total > in.Remaining()) return MPK_ERROR_TRUNCATED;
-  if (index_bytes + total < in.Remaining()) return MPK_ERROR_TRAILING;
+  std::string message;
+  return DecodeContainerBytes(static_cast<const uint8_t*>(data), size, out, &message);
+}
+
+mpk_result mpk_decode_container_message(const void* data, size_t size, mpk_decoder** out, char* message,
+                                        size_t message_size) {
+  std::string text;
+  mpk_result r = MPK_ERROR_MEMORY;
   MPK_TRY {
-    std::vector<uint32_t> indices(size_t(index_bytes / 4));
-    for (auto& i : indices) in.U32(&i);
-    const uint8_t* p = in.Current();
-    {
-      // A.10-8: the container version and the HEADER's connectivity flag agree.
-      StreamHeader h;
-      std::string msg;
-      int hr = ReadHeaderSection(p, sizes[0], &h, &msg);
-      if (hr != MPK_OK) return mpk_result(hr);
-      if (h.has_connectivity() != (version == 2)) return MPK_ERROR_CORRUPT;
-      if (version == 2 && h.triangle_count != triangle_count) return MPK_ERROR_CORRUPT;
-    }
-    mpk_decoder* d = nullptr;
-    mpk_result r = mpk_decoder_create(p, sizes[0], indices.data(), indices.size(), &d);
-    if (r != MPK_OK) return r;
-    if (d->header.vertex_count != vertex_count) {
-      mpk_decoder_destroy(d);
-      return MPK_ERROR_CORRUPT;
-    }
-    p += sizes[0];
-    for (uint32_t i = 1; i < section_count; ++i) {
-      r = mpk_decoder_add_section(d, p, sizes[i]);
-      if (r != MPK_OK) {
-        mpk_decoder_destroy(d);
-        return r;
-      }
-      p += sizes[i];
-    }
-    if (d->sections_done != d->header.section_count()) {
-      mpk_decoder_destroy(d);
-      return MPK_ERROR_TRUNCATED;
-    }
-    *out = d;
-    return MPK_OK;
+    r = DecodeContainerBytes(static_cast<const uint8_t*>(data), size, out, &text);
   } MPK_CATCH_BAD_ALLOC {
-    return MPK_ERROR_MEMORY;
+    text.clear();
   }
+  if (message != nullptr && message_size > 0) {
+    const size_t n = std::min(text.size(), message_size - 1);
+    std::memcpy(message, text.data(), n);
+    message[n] = '\0';
+  }
+  return r;
 }
 
 }  // extern "C"
