@@ -16,7 +16,6 @@
 add_library(morphpack_decoder STATIC
   src/bitstream/crc32.cpp
   src/bitstream/section_decoder.cpp
-  src/bitstream/container_decoder.cpp
   src/entropy/range_decoder.cpp
   src/entropy/static_decoder.cpp
   src/decimation/decimation_mesh.cpp

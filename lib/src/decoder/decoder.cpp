@@ -196,6 +196,7 @@ mpk_result AddLevel(mpk_decoder* d, const SectionView& s) {
 
 // mpk_decoder_create with the cause of a failure in *message (the C function has no place
 // for it; the container path reports it).
+template <bool kSay>
 mpk_result CreateDecoder(const void* header, size_t header_size, const uint32_t* triangles, size_t index_count,
                          mpk_decoder** out, std::string* message) {
   if (out == nullptr) return MPK_ERROR_ARGUMENT;
@@ -203,33 +204,35 @@ mpk_result CreateDecoder(const void* header, size_t header_size, const uint32_t*
   if (header == nullptr || (triangles == nullptr && index_count != 0)) return MPK_ERROR_ARGUMENT;
   MPK_TRY {
     auto d = std::make_unique<mpk_decoder>();
-    int r = ReadHeaderSection(static_cast<const uint8_t*>(header), header_size, &d->header, message);
+    std::string why;
+    int r = ReadHeaderSection(static_cast<const uint8_t*>(header), header_size, &d->header, &why);
+    if (r != MPK_OK) Say<kSay>(message, [&] { return why; });
     if (r != MPK_OK) return mpk_result(r);
     // Every vertex could belong to a triangle (spec A.9): ties V to the bytes given.
     if (uint64_t(d->header.vertex_count) > 3ull * d->header.triangle_count + 3) {
-      *message = "HEADER: " + std::to_string(d->header.vertex_count) + " vertices, more than " +
-                 std::to_string(d->header.triangle_count) + " triangles can reference (spec A.9)";
+      Say<kSay>(message, [&] { return std::string("HEADER: " + std::to_string(d->header.vertex_count) + " vertices, more than " +
+                 std::to_string(d->header.triangle_count) + " triangles can reference (spec A.9)"); });
       return MPK_ERROR_TOPOLOGY;
     }
     if (d->header.has_connectivity()) {
       // The triangles come from the CONNECTIVITY section (spec A.15); a carrier's list
       // would be a second, possibly different, truth.
       if (index_count != 0) {
-        *message = "HEADER: the stream carries its triangles (CONNECTIVITY), yet a triangle list was given";
+        Say<kSay>(message, [&] { return std::string("HEADER: the stream carries its triangles (CONNECTIVITY), yet a triangle list was given"); });
         return MPK_ERROR_ARGUMENT;
       }
       *out = d.release();
       return MPK_OK;
     }
     if (index_count % 3 != 0 || index_count / 3 != d->header.triangle_count) {
-      *message = "triangles: " + std::to_string(index_count) + " indices for the HEADER's " +
-                 std::to_string(d->header.triangle_count) + " triangles";
+      Say<kSay>(message, [&] { return std::string("triangles: " + std::to_string(index_count) + " indices for the HEADER's " +
+                 std::to_string(d->header.triangle_count) + " triangles"); });
       return MPK_ERROR_TOPOLOGY;
     }
     for (size_t i = 0; i < index_count; ++i) {
       if (triangles[i] >= d->header.vertex_count) {
-        *message = "triangles: index " + std::to_string(i) + " is " + std::to_string(triangles[i]) + ", not below the " +
-                   std::to_string(d->header.vertex_count) + " vertices";
+        Say<kSay>(message, [&] { return std::string("triangles: index " + std::to_string(i) + " is " + std::to_string(triangles[i]) + ", not below the " +
+                   std::to_string(d->header.vertex_count) + " vertices"); });
         return MPK_ERROR_TOPOLOGY;
       }
     }
@@ -237,7 +240,7 @@ mpk_result CreateDecoder(const void* header, size_t header_size, const uint32_t*
     *out = d.release();
     return MPK_OK;
   } MPK_CATCH_BAD_ALLOC {
-    *message = "out of memory";
+    Say<kSay>(message, [&] { return std::string("out of memory"); });
     return MPK_ERROR_MEMORY;
   }
 }
@@ -255,15 +258,16 @@ std::string SectionName(const StreamHeader& h, uint32_t i) {
 }
 
 // mpk_decode_container, with the failing section and its cause in *message.
+template <bool kSay>
 mpk_result DecodeContainerBytes(const uint8_t* data, size_t size, mpk_decoder** out, std::string* message) {
   if (out == nullptr) return MPK_ERROR_ARGUMENT;
   *out = nullptr;
   if (data == nullptr) {
-    *message = "container: no data";
+    Say<kSay>(message, [&] { return std::string("container: no data"); });
     return MPK_ERROR_ARGUMENT;
   }
   ContainerView c;
-  if (const int e = ParseContainer(data, size, &c, message)) return mpk_result(e);
+  if (const int e = ParseContainer<kSay>(data, size, &c, message)) return mpk_result(e);
   MPK_TRY {
     std::vector<uint32_t> indices(c.index_count());
     for (size_t i = 0; i < indices.size(); ++i) indices[i] = ContainerIndex(c, i);
@@ -275,31 +279,31 @@ mpk_result DecodeContainerBytes(const uint8_t* data, size_t size, mpk_decoder** 
       std::string msg;
       int hr = ReadHeaderSection(p, sizes[0], &h, &msg);
       if (hr != MPK_OK) {
-        *message = "section 0 (HEADER): " + msg;
+        Say<kSay>(message, [&] { return std::string("section 0 (HEADER): " + msg); });
         return mpk_result(hr);
       }
       if (h.has_connectivity() != (c.version == 2)) {
-        *message = "container: version " + std::to_string(c.version) + (h.has_connectivity() ? " with" : " without") +
-                   " a CONNECTIVITY flag in the HEADER (spec A.10)";
+        Say<kSay>(message, [&] { return std::string("container: version " + std::to_string(c.version) + (h.has_connectivity() ? " with" : " without") +
+                   " a CONNECTIVITY flag in the HEADER (spec A.10)"); });
         return MPK_ERROR_CORRUPT;
       }
       if (c.version == 2 && h.triangle_count != c.triangle_count) {
-        *message = "container: " + std::to_string(c.triangle_count) + " triangles, the HEADER declares " +
-                   std::to_string(h.triangle_count);
+        Say<kSay>(message, [&] { return std::string("container: " + std::to_string(c.triangle_count) + " triangles, the HEADER declares " +
+                   std::to_string(h.triangle_count)); });
         return MPK_ERROR_CORRUPT;
       }
     }
     mpk_decoder* d = nullptr;
     std::string msg;
-    mpk_result r = CreateDecoder(p, sizes[0], indices.data(), indices.size(), &d, &msg);
+    mpk_result r = CreateDecoder<kSay>(p, sizes[0], indices.data(), indices.size(), &d, &msg);
     if (r != MPK_OK) {
-      *message = "section 0 (HEADER): " + msg;
+      Say<kSay>(message, [&] { return std::string("section 0 (HEADER): " + msg); });
       return r;
     }
     std::unique_ptr<mpk_decoder, void (*)(mpk_decoder*)> guard(d, mpk_decoder_destroy);
     if (d->header.vertex_count != c.vertex_count) {
-      *message = "container: " + std::to_string(c.vertex_count) + " vertices, the HEADER declares " +
-                 std::to_string(d->header.vertex_count);
+      Say<kSay>(message, [&] { return std::string("container: " + std::to_string(c.vertex_count) + " vertices, the HEADER declares " +
+                 std::to_string(d->header.vertex_count)); });
       return MPK_ERROR_CORRUPT;
     }
     p += sizes[0];
@@ -308,23 +312,25 @@ mpk_result DecodeContainerBytes(const uint8_t* data, size_t size, mpk_decoder** 
       if (r != MPK_OK) {
         // The section's own message starts with its name when its codec failed; the prefix
         // says where it is in the file either way.
-        const std::string name = SectionName(d->header, i);
-        std::string detail = d->message;
-        if (detail.compare(0, name.size() + 2, name + ": ") == 0) detail.erase(0, name.size() + 2);
-        *message = "section " + std::to_string(i) + " (" + name + "): " + (detail.empty() ? mpk_result_string(r) : detail);
+        Say<kSay>(message, [&] {
+          const std::string name = SectionName(d->header, i);
+          std::string detail = d->message;
+          if (detail.compare(0, name.size() + 2, name + ": ") == 0) detail.erase(0, name.size() + 2);
+          return "section " + std::to_string(i) + " (" + name + "): " + (detail.empty() ? mpk_result_string(r) : detail);
+        });
         return r;
       }
       p += sizes[i];
     }
     if (d->sections_done != d->header.section_count()) {
-      *message = "container: " + std::to_string(sizes.size()) + " sections, the HEADER declares " +
-                 std::to_string(d->header.section_count());
+      Say<kSay>(message, [&] { return std::string("container: " + std::to_string(sizes.size()) + " sections, the HEADER declares " +
+                 std::to_string(d->header.section_count())); });
       return MPK_ERROR_TRUNCATED;
     }
     *out = guard.release();
     return MPK_OK;
   } MPK_CATCH_BAD_ALLOC {
-    *message = "out of memory";
+    Say<kSay>(message, [&] { return std::string("out of memory"); });
     return MPK_ERROR_MEMORY;
   }
 }
@@ -391,7 +397,7 @@ mpk_result mpk_read_header(const void* header, size_t size, mpk_info* info) {
 mpk_result mpk_decoder_create(const void* header, size_t header_size, const uint32_t* triangles,
                               size_t index_count, mpk_decoder** out) {
   std::string msg;
-  return CreateDecoder(header, header_size, triangles, index_count, out, &msg);
+  return CreateDecoder<false>(header, header_size, triangles, index_count, out, &msg);
 }
 
 mpk_result mpk_decoder_add_section(mpk_decoder* d, const void* data, size_t size) {
@@ -541,7 +547,7 @@ void mpk_decoder_destroy(mpk_decoder* d) { delete d; }
 
 mpk_result mpk_decode_container(const void* data, size_t size, mpk_decoder** out) {
   std::string message;
-  return DecodeContainerBytes(static_cast<const uint8_t*>(data), size, out, &message);
+  return DecodeContainerBytes<false>(static_cast<const uint8_t*>(data), size, out, &message);
 }
 
 mpk_result mpk_decode_container_message(const void* data, size_t size, mpk_decoder** out, char* message,
@@ -549,7 +555,7 @@ mpk_result mpk_decode_container_message(const void* data, size_t size, mpk_decod
   std::string text;
   mpk_result r = MPK_ERROR_MEMORY;
   MPK_TRY {
-    r = DecodeContainerBytes(static_cast<const uint8_t*>(data), size, out, &text);
+    r = DecodeContainerBytes<true>(static_cast<const uint8_t*>(data), size, out, &text);
   } MPK_CATCH_BAD_ALLOC {
     text.clear();
   }

@@ -70,7 +70,7 @@ Status DecodeContainer(const std::vector<uint8_t>& bytes, DynamicMesh* out, int 
   mpk_decoder_destroy(d);
   ContainerView c;
   std::string why;
-  ParseContainer(bytes.data(), bytes.size(), &c, &why);  // succeeded above
+  ParseContainer<false>(bytes.data(), bytes.size(), &c, &why);  // succeeded above
   std::vector<uint32_t> triangles(c.index_count());
   for (size_t i = 0; i < triangles.size(); ++i) triangles[i] = ContainerIndex(c, i);
   std::vector<EncodedSection> sections(c.section_sizes.size());
