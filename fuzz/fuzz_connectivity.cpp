@@ -1,5 +1,5 @@
 // fuzz_connectivity: the triangle-list coder of the CONNECTIVITY section (spec/connectivity.md,
-// lib/src/common/connectivity_coder.{h,cpp}) on its own.
+// lib/src/coding/connectivity_{encoder,decoder}.{h,cpp}) on its own.
 //
 // Input: byte 0 selects the mode.
 // - bit 0 clear: decode. Bytes 1-2 (little endian) give V = value % 4097, bytes 3-4 T = value

@@ -45,7 +45,7 @@ sources=("${dec[@]/#/lib/}" "${enc[@]/#/lib/}" lib/wasm/encoder_api.cpp lib/wasm
 out_dir=js/gltf-transform
 out_wasm=$out_dir/morphpack_encoder.wasm
 out_js=$out_dir/morphpack_encoder_wasm.js
-inputs=(lib/CMakeLists.txt scripts/build-wasm-encoder.sh lib/include/morphpack/*.h* lib/src/common/*.h lib/src/encoder/*.h* "${sources[@]}")
+inputs=(lib/CMakeLists.txt scripts/build-wasm-encoder.sh lib/include/morphpack/*.h* lib/src/*/*.h "${sources[@]}")
 if [ "${MORPHPACK_WASM_FORCE:-0}" != 1 ] && [ -f "$out_wasm" ] && [ -f "$out_js" ]; then
   stale=0
   for f in "${inputs[@]}"; do

@@ -1,4 +1,4 @@
-// Triangle-list coder (lib/src/common/connectivity_coder, spec/connectivity.md).
+// Triangle-list coder (lib/src/coding/connectivity_*, spec A.15).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Range coder and section framing (lib/src/common/range_coder, crc32, bitstream).
+// Range coder and section framing (lib/src/entropy/range_*, lib/src/bitstream).
 #include <gtest/gtest.h>
 
 #include <random>

@@ -1,4 +1,4 @@
-// Static-table residual coding (lib/src/common/static_coder, spec A.16; bitstream 1.2):
+// Static-table residual coding (lib/src/entropy/static_*, spec A.16; bitstream 1.2):
 // the coder alone, and whole streams written with EncoderOptions::static_tables.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Decimation replay and coarse traversal (lib/src/common/topology).
+// Decimation replay and coarse traversal (lib/src/decimation).
 #include <gtest/gtest.h>
 
 #include <algorithm>
