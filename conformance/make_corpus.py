@@ -42,7 +42,7 @@ RULE_CODES = {
     "R20": "DEFAULT_WEIGHTS_INVALID", "R21": "STREAM_INVALID", "R22": "MIN_MAX_MISMATCH",
     "R23": "FALLBACK_MISMATCH", "R24": "CONNECTIVITY_LAYOUT_INVALID", "R25": "CONNECTIVITY_MISMATCH",
     "R26": "DECODED_ACCESSOR_SPARSE", "R27": "STREAM_FEATURES_MISMATCH", "R28": "FALLBACK_BUFFER_INVALID",
-    "R29": "DERIVED_BOUNDS_INVALID",
+    "R29": "DERIVED_BOUNDS_INVALID", "R30": "DECODED_ACCESSOR_SHARED", "R31": "EXT_UNUSED",
 }
 OWN_CODES = set(RULE_CODES.values()) | {"FILE_INVALID", "GLTF_DATA_INVALID"}
 
@@ -466,6 +466,28 @@ def build(c):
           note="decodedForm and streamFeatures go together")
     j, b = R(); ext(j)["decodedForm"]["basisExponent"][1] = -127
     c.add("extension", "basis-exponent-out-of-range", glb_bytes(j, b), "R3", "EXT_PROPERTY_INVALID")
+    j, b = R(); del ext(j)["streamFeatures"]
+    c.add("extension", "decoded-form-without-stream-features", glb_bytes(j, b), "R3", "EXT_PROPERTY_INVALID",
+          note="decodedForm and streamFeatures go together (spec 3.1)")
+    j, b = R(); ext(j)["decodedForm"]["baseOffset"][0] = 1e39
+    c.add("extension", "base-offset-overflows-float32", glb_bytes(j, b), "R3", "EXT_PROPERTY_INVALID",
+          note="baseOffset 1e39 reads as a float32 infinity (spec 3.5)")
+    j, b = R(); ext(j)["decodedForm"]["meanScale"][2] = 1e-50
+    c.add("extension", "mean-scale-rounds-to-zero", glb_bytes(j, b), "R3", "EXT_PROPERTY_INVALID",
+          note="meanScale 1e-50 passes the schema (> 0) but reads as float32 0 (spec 3.5)")
+    j, b = R(); del ext(j)["primitives"][0]["animatedMin"]
+    c.add("extension", "animated-max-without-min", glb_bytes(j, b), "R3", "EXT_PROPERTY_INVALID",
+          note="animatedMin and animatedMax go together (spec 3.3)")
+    # R31: extensionsUsed names the extension, no mesh has its object (spec section 7).
+    j, b = c.base("blob-unpacked", lambda out: c.run(m, "unpack", os.path.join(c.tmp, "blob-L2.glb"), "-o", out))
+    j["extensionsUsed"] = j.get("extensionsUsed", []) + [EXT]
+    c.add("extension", "extensions-used-without-object", glb_bytes(j, b), "R31", "EXT_UNUSED",
+          note="morphpack unpack output (plain glTF) with the extension added to extensionsUsed")
+    j, b = c.base("blob-unpacked", None)
+    j["extensionsUsed"] = j.get("extensionsUsed", []) + [EXT]
+    j["buffers"][0]["extensions"] = {EXT: {"fallbackByteOffset": 0}}
+    c.add("extension", "extensions-used-with-only-a-fallback-marker", glb_bytes(j, b), "R31", "EXT_UNUSED",
+          note="the same with a buffer's fallback marker: a marker alone does not count as use")
     j, b = R(); ext(j)["streamFeatures"] = ["staticTables"]
     c.add("extension", "stream-features-claims-static-tables", glb_bytes(j, b), "R27", "STREAM_FEATURES_MISMATCH",
           note="a bitstream 1.0 stream listed as needing static tables")
@@ -523,6 +545,10 @@ def build(c):
     b[o:o + size] = (ext(j)["vertexCount"]).to_bytes(size, "little")
     c.add("primitives", "vertex-map-value-out-of-range", glb_bytes(j, b), "R12", "VERTEX_MAP_OUT_OF_RANGE",
           note="vertex map element 0 = vertexCount")
+    j, b = M(); vm = next(x for x in ext(j)["primitives"] if "vertexMap" in x)["vertexMap"]
+    j["accessors"][vm].pop("bufferView"); j["accessors"][vm].pop("byteOffset", None)
+    c.add("primitives", "vertex-map-without-buffer-view", glb_bytes(j, b), "R11", "VERTEX_MAP_INVALID",
+          note="a vertexMap accessor without bufferView (core glTF reads it as zeros; spec 3.3)")
     j, b = c.base("patches", None); p1 = j["meshes"][0]["primitives"][1]
     for a in [p1["attributes"]["POSITION"]] + [t["POSITION"] for t in p1["targets"]]:
         j["accessors"][a]["count"] += 1
@@ -567,11 +593,18 @@ def build(c):
     c.add("clips", "clip-listed-by-two-meshes", glb_bytes(j, b), "R18", "CLIP_DUPLICATE",
           also=["CLIP_SAMPLER_INVALID", "CLIP_OUTPUT_INVALID"],
           note="mesh 0 also lists mesh 1's clip, whose channel targets mesh 1 and whose output has mesh 1's 3K + 3 (R15, R16)")
+    j, b = R(); a = j["animations"][0]; a["samplers"].append(dict(a["samplers"][0]))
+    ext(j)["clips"].append(dict(ext(j)["clips"][0], sampler=len(a["samplers"]) - 1))
+    c.add("clips", "output-shared-by-two-clips", glb_bytes(j, b), "R30", "DECODED_ACCESSOR_SHARED",
+          note="a second clip whose sampler (another one, so not R18) has the first clip's output accessor")
     j, b = R(); a = copy.deepcopy(j["animations"][0]); a["name"] = "unlisted"
     j["animations"].append(a)
+    # The copied sampler gets an output accessor of its own: sharing the clip's is R30.
+    j["accessors"].append(dict(j["accessors"][a["samplers"][0]["output"]])); a["samplers"][0]["output"] = len(j["accessors"]) - 1
     c.add("clips", "weights-channel-unlisted", glb_bytes(j, b), "R19", "WEIGHTS_CHANNEL_UNLISTED")
     j, b = R(); a = j["animations"][0]
     a["samplers"].append(dict(a["samplers"][0]))
+    j["accessors"].append(dict(j["accessors"][a["samplers"][-1]["output"]])); a["samplers"][-1]["output"] = len(j["accessors"]) - 1
     a["channels"].append({"sampler": len(a["samplers"]) - 1, "target": {
         "path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": "/meshes/0/weights"}}}})
     j.setdefault("extensionsUsed", []).append("KHR_animation_pointer")
@@ -628,6 +661,13 @@ def build(c):
                                     "values": {"bufferView": n - 1}}
     c.add("data", "target-sparse", glb_bytes(j, b), "R26", "DECODED_ACCESSOR_SPARSE",
           note="target 0 of the fallback form with a sparse substitution of its own element 0 (marker removed)")
+    # R30: an accessor of the decoded form used by another mesh too.
+    j, b = F(); prim = j["meshes"][0]["primitives"][0]
+    j["meshes"].append({"name": "sharing", "primitives": [{"attributes": {"POSITION": prim["attributes"]["POSITION"]},
+                                                          "indices": prim["indices"]}]})
+    j["nodes"].append({"mesh": len(j["meshes"]) - 1}); j["scenes"][0]["nodes"].append(len(j["nodes"]) - 1)
+    c.add("data", "position-shared-with-another-mesh", glb_bytes(j, b), "R30", "DECODED_ACCESSOR_SHARED",
+          note="fallback form; a second, uncompressed mesh uses the compressed primitive's base POSITION")
     # R28: the fallback marker.
     j, b = F(); j["buffers"][0]["extensions"][EXT]["fallbackByteOffset"] = 0
     c.add("data", "fallback-marker-before-sections", glb_bytes(j, b), "R28", "FALLBACK_BUFFER_INVALID",

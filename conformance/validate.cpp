@@ -322,6 +322,7 @@ class Validator {
   void CheckPrimitives(Ext* ext);
   void CheckClips(Ext* ext);
   void CheckDuplicateClips();
+  void CheckDecodedShared();
   void CheckChannelsAndWeights(const Ext& ext);
   void CheckFallbackDeclared(const Ext& ext);
   void CheckStream(Ext* ext);
@@ -631,9 +632,14 @@ void Validator::ParseExtension(int mesh, const J& e, Ext* x) {
         store(a, n.get<double>());
       }
     };
-    triple("baseOffset", [](double v) { return std::isfinite(v) && std::fabs(v) < 3.4e38; },
+    // Spec 3.5 (R3): read as float32 (rounded to nearest), c_a is finite and D_a finite and > 0;
+    // a JSON number that overflows to an infinity or rounds to 0 is out of range.
+    // (Rounded to nearest, |v| reads as a finite float32 below 2^128 - 2^103, the midpoint between
+    // FLT_MAX and 2^128; tested before the conversion, which overflows beyond.)
+    const auto f32_finite = [](double v) { return std::fabs(v) < std::ldexp(1.0, 128) - std::ldexp(1.0, 103); };
+    triple("baseOffset", [&](double v) { return f32_finite(v); },
            [&](size_t a, double v) { x->offset[a] = double(float(v)); });
-    triple("meanScale", [](double v) { return std::isfinite(v) && v > 0 && v < 3.4e38 && float(v) > 0; },
+    triple("meanScale", [&](double v) { return v > 0 && f32_finite(v) && float(v) > 0; },
            [&](size_t a, double v) { x->scale[a] = double(float(v)); });
     triple("basisExponent", [](double v) { return v == std::floor(v) && v >= -126 && v <= 103; },
            [&](size_t a, double v) { x->exponent[a] = int(v); });
@@ -916,10 +922,11 @@ void Validator::CheckPrimitives(Ext* x) {
       }
       if (!type || !type->is_string() || type->get<std::string>() != "SCALAR" ||
           !IsInt(Get(acc, "componentType"), &ct) || (ct != 5121 && ct != 5123 && ct != 5125) ||
-          norm || Get(acc, "sparse") || AccessorCount(acc) != n_p) {
+          norm || Get(acc, "sparse") || !Get(acc, "bufferView") || AccessorCount(acc) != n_p) {
+        // Spec 3.3: with a bufferView (core glTF reads an accessor without one as zeros).
         Add("VERTEX_MAP_INVALID", xp + "/vertexMap",
-            "accessors[" + Str(vm) + "] is not a SCALAR unsigned integer accessor, not normalized, "
-            "not sparse, with the POSITION count " + Str(n_p));
+            "accessors[" + Str(vm) + "] is not a SCALAR unsigned integer accessor with a bufferView, not "
+            "normalized, not sparse, with the POSITION count " + Str(n_p));
         ok = false;
         continue;
       }
@@ -1108,14 +1115,15 @@ void Validator::CheckChannelsAndWeights(const Ext& x) {
     }
   }
   const int64_t targets = 3 * x.K + 3;
-  double magnitude = 0;
-  for (int64_t t = 0; t < targets; ++t) magnitude = std::max(magnitude, std::fabs(x.RestWeight(t)));
+  // Section 10's tolerance, its magnitude per axis: the rest weights t with t mod 3 = a.
+  double magnitude[3] = {0, 0, 0};
+  for (int64_t t = 0; t < targets; ++t) magnitude[t % 3] = std::max(magnitude[t % 3], std::fabs(x.RestWeight(t)));
   auto check_weights = [&](const J* w, const std::string& ptr) {
     if (!w) return;
     Checked("R20");
     bool ok = w->is_array() && int64_t(w->size()) == targets;
     for (size_t i = 0; ok && i < w->size(); ++i)
-      ok = (*w)[i].is_number() && std::fabs((*w)[i].get<double>() - x.RestWeight(int64_t(i))) <= Tolerance(magnitude);
+      ok = (*w)[i].is_number() && std::fabs((*w)[i].get<double>() - x.RestWeight(int64_t(i))) <= Tolerance(magnitude[i % 3]);
     if (!ok)
       Add("DEFAULT_WEIGHTS_INVALID", ptr,
           x.form ? "the weights are not the " + Str(targets) + " weights of codec frame 0 (3K zeros, then -c/D)"
@@ -1190,6 +1198,79 @@ void Validator::CheckFallbackDeclared(const Ext& x) {
   }
 }
 
+
+// R30: every accessor of a compressed mesh's decoded form (section 2, with
+// sections.connectivity its indices) and every vertexMap accessor is used once in the asset,
+// at its place: the extension supplies or owns its data (section 12), so a second user would
+// get the data of another place (or zeros). Checked only where the place itself passed its rule
+// (R9 .. R14 for primitives, R15 .. R17 for clips): a misplaced accessor is that rule's.
+void Validator::CheckDecodedShared() {
+  std::map<int64_t, std::vector<std::string>> uses;  // accessor -> every place that names it
+  auto use = [&](const J* v, const std::string& ptr) {
+    int64_t a;
+    if (IsInt(v, &a)) uses[a].push_back(ptr);
+  };
+  auto use_all = [&](const J* o, const std::string& ptr) {
+    if (!o || !o->is_object()) return;
+    for (auto it = o->begin(); it != o->end(); ++it) use(&it.value(), ptr + "/" + it.key());
+  };
+  for (size_t m = 0; m < ArraySize(root_, "meshes"); ++m) {
+    const J* mesh = Elem(root_, "meshes", int64_t(m));
+    const J* prims = Get(mesh, "primitives");
+    const std::string mp = "/meshes/" + Str(int64_t(m));
+    for (size_t p = 0; prims && prims->is_array() && p < prims->size(); ++p) {
+      const J* prim = &(*prims)[p];
+      const std::string pp = mp + "/primitives/" + Str(int64_t(p));
+      use_all(Get(prim, "attributes"), pp + "/attributes");
+      use(Get(prim, "indices"), pp + "/indices");
+      const J* tg = Get(prim, "targets");
+      for (size_t t = 0; tg && tg->is_array() && t < tg->size(); ++t)
+        use_all(&(*tg)[t], pp + "/targets/" + Str(int64_t(t)));
+    }
+    const J* xp = Get(Get(Get(mesh, "extensions"), kExt), "primitives");
+    for (size_t p = 0; xp && xp->is_array() && p < xp->size(); ++p)
+      use(Get(&(*xp)[p], "vertexMap"), mp + "/extensions/" + kExt + "/primitives/" + Str(int64_t(p)) + "/vertexMap");
+  }
+  for (size_t a = 0; a < ArraySize(root_, "animations"); ++a) {
+    const J* samplers = Get(Elem(root_, "animations", int64_t(a)), "samplers");
+    for (size_t i = 0; samplers && samplers->is_array() && i < samplers->size(); ++i) {
+      const std::string sp = "/animations/" + Str(int64_t(a)) + "/samplers/" + Str(int64_t(i));
+      use(Get(&(*samplers)[i], "input"), sp + "/input");
+      use(Get(&(*samplers)[i], "output"), sp + "/output");
+    }
+  }
+  for (size_t i = 0; i < ArraySize(root_, "skins"); ++i)
+    use(Get(Elem(root_, "skins", int64_t(i)), "inverseBindMatrices"), "/skins/" + Str(int64_t(i)) + "/inverseBindMatrices");
+  for (size_t i = 0; i < ArraySize(root_, "nodes"); ++i)
+    use_all(Get(Get(Get(Elem(root_, "nodes", int64_t(i)), "extensions"), "EXT_mesh_gpu_instancing"), "attributes"),
+            "/nodes/" + Str(int64_t(i)) + "/extensions/EXT_mesh_gpu_instancing/attributes");
+  std::set<int64_t> reported;
+  for (const Ext& x : exts_) {
+    if (!x.json_ok) continue;
+    std::vector<std::pair<int64_t, std::string>> owned;
+    if (x.prims_ok && x.layout_ok) {
+      for (const auto& d : DecodedAccessors(root_, x))
+        if (d.second.compare(0, 11, "/animations") != 0) owned.push_back(d);
+      for (size_t p = 0; p < x.vertex_maps.size(); ++p)
+        if (x.vertex_maps[p] >= 0)
+          owned.push_back({x.vertex_maps[p], x.ptr + "/primitives/" + Str(int64_t(p)) + "/vertexMap"});
+    }
+    for (const Clip& c : x.clips)
+      if (c.ok && c.output >= 0)
+        owned.push_back({c.output, "/animations/" + Str(c.animation) + "/samplers/" + Str(c.sampler) + "/output"});
+    for (const auto& d : owned) {
+      Checked("R30");
+      const std::vector<std::string>& u = uses[d.first];
+      if (u.size() <= 1 || !reported.insert(d.first).second) continue;
+      std::string others;
+      for (const std::string& ptr : u)
+        if (ptr != d.second) others += (others.empty() ? "" : ", ") + ptr;
+      Add("DECODED_ACCESSOR_SHARED", "/accessors/" + Str(d.first),
+          "accessors[" + Str(d.first) + "] (" + d.second + ") belongs to the decoded form of mesh " + Str(x.mesh) +
+              " and is also used by " + others);
+    }
+  }
+}
 
 struct DecoderDeleter {
   void operator()(mpk_decoder* d) const { mpk_decoder_destroy(d); }
@@ -1438,16 +1519,20 @@ void Validator::CheckStream(Ext* x) {
                                 -x->exponent[a])
                    : (double(mean[a * F + g]) - double(mean[a * F]) - x->offset[a]) / x->scale[a];
     };
-    double magnitude = 0;
+    // Section 10: the magnitude of a weight's tolerance is per axis, over the clip's frames and
+    // the weights t with t mod 3 = a (the basis weights of a flat axis carry 2^-e_a and are
+    // huge; they must not loosen the weights of the other axes).
+    double magnitude[3] = {0, 0, 0};
     for (int64_t j = 0; j < clip.frame_count; ++j)
-      for (size_t t = 0; t < T; ++t) magnitude = std::max(magnitude, std::fabs(expected(size_t(clip.first_frame + j), t)));
+      for (size_t t = 0; t < T; ++t)
+        magnitude[t % 3] = std::max(magnitude[t % 3], std::fabs(expected(size_t(clip.first_frame + j), t)));
     bool done = false;
     for (int64_t j = 0; j < clip.frame_count && !done; ++j) {
       const size_t g = size_t(clip.first_frame + j);
       for (size_t t = 0; t < T && !done; ++t) {
         double want = expected(g, t);
         double got = d.values[size_t(j) * T + t];
-        if (!(std::fabs(got - want) <= Tolerance(magnitude))) {
+        if (!(std::fabs(got - want) <= Tolerance(magnitude[t % 3]))) {
           Add("FALLBACK_MISMATCH", "/accessors/" + Str(clip.output),
               "clip " + Str(int64_t(c)) + " output accessors[" + Str(clip.output) + "]: frame " + Str(j) +
                   " weight " + Str(int64_t(t)) + " is " + Num(got) + ", the decoded form is " + Num(want));
@@ -1596,6 +1681,14 @@ void Validator::Run() {
     exts_.emplace_back();
     ParseExtension(int(m), *e, &exts_.back());
   }
+  if (Contains(Get(&root_, "extensionsUsed"), kExt)) {
+    // R31 (section 7): the extension is declared only where a mesh has its object; a buffer's
+    // fallback marker alone does not count.
+    Checked("R31");
+    if (exts_.empty())
+      Add("EXT_UNUSED", "/extensionsUsed",
+          std::string(kExt) + " is in extensionsUsed, but no mesh has its extension object");
+  }
   if (exts_.empty()) return;
   Checked("R1");
   if (!Contains(Get(&root_, "extensionsUsed"), kExt))
@@ -1621,6 +1714,7 @@ void Validator::Run() {
           "with c = 0, D = 1, e = 0 (spec section 14)");
     CheckStream(&x);
   }
+  CheckDecodedShared();
   CheckFallbackBuffers();
 }
 

@@ -36,7 +36,8 @@ const std::vector<CodeInfo>& Codes() {
        "of 3."},
       {"VERTEX_MAP_INVALID", kError, "R11",
        "A vertexMap is not a valid accessor index, or its accessor is not SCALAR unsigned "
-       "integer, not normalized, not sparse, with the primitive's POSITION count."},
+       "integer, with a bufferView, not normalized, not sparse, with the primitive's POSITION "
+       "count."},
       {"VERTEX_MAP_OUT_OF_RANGE", kError, "R12",
        "A vertex map value is >= vertexCount, or a concatenation map runs past vertexCount."},
       {"TRIANGLE_COUNT_MISMATCH", kError, "R13",
@@ -91,6 +92,13 @@ const std::vector<CodeInfo>& Codes() {
        "In a file with decodedForm, the box derived from a primitive's base and target POSITION "
        "min/max (base box grown per axis by the largest |min|, |max| of its targets) does not "
        "contain the primitive's decoded positions in every codec frame."},
+      {"DECODED_ACCESSOR_SHARED", kError, "R30",
+       "An accessor of a compressed mesh's decoded form (base or target POSITION, clip output, "
+       "indices with sections.connectivity) or a vertexMap accessor is used by another place "
+       "too: another attribute, target, indices, primitive, mesh, sampler, skin or vertexMap."},
+      {"EXT_UNUSED", kError, "R31",
+       "EXT_morph_pca_compression is in extensionsUsed, but no mesh has the extension object "
+       "(a buffer's fallback marker alone does not count)."},
       // The validator's own codes (no rule of the spec).
       {"FILE_INVALID", kError, "",
        "The file cannot be read or parsed: not JSON, not a valid GLB container, nested too "

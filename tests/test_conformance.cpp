@@ -165,7 +165,7 @@ TEST(ConformanceCodes, SpecRulesAndValidatorCodesAreTheSameSet) {
   }
   for (const mpvalidate::CodeInfo& info : mpvalidate::Codes())
     if (info.rule[0]) in_validator.insert({info.rule, info.code});
-  EXPECT_EQ(in_spec.size(), 29u);
+  EXPECT_EQ(in_spec.size(), 31u);
   EXPECT_EQ(in_spec, in_validator);
 }
 

@@ -103,6 +103,9 @@ export function decodeGltfStreams(g) {
 // Section 10's tolerance.
 const tolerance = (M) => 2 ** -16 * (1 + M);
 const within = (x, y, M) => Math.abs(x - y) <= tolerance(M);
+// Section 10's magnitude for weights, per axis: element t of a weight list (3K + 3 per frame, a
+// multiple of 3) drives axis t mod 3.
+const axisMagnitudes = (w) => w.reduce((m, x, t) => { m[t % 3] = Math.max(m[t % 3], Math.abs(x)); return m; }, [0, 0, 0]);
 const f32 = Math.fround;
 
 // The decoded form's scaling (sections 2, 3.5): c, D as float32 (the JSON number rounded to
@@ -161,10 +164,11 @@ export function meshViolations(g, { mesh, ext, decoder: d, maps }) {
 
   // R20: the rest weights (3K zeros, then -c_a / D_a); earlier form: zeros, mesh.weights optional.
   const rest = weightsF64(d, form, 0);
-  const restM = rest.reduce((m, x) => Math.max(m, Math.abs(x)), 0);
+  // Section 10's magnitude per axis: the weights t with t mod 3 = a.
+  const restM = axisMagnitudes(rest);
   const checkRest = (w, where) => {
     if (!Array.isArray(w) || w.length !== 3 * K + 3) { report('R20', `${where}: ${Array.isArray(w) ? w.length : 'no'} weights, 3K + 3 = ${3 * K + 3}`); return; }
-    w.forEach((x, t) => { if (typeof x !== 'number' || !within(x, rest[t], restM)) report('R20', `${where}[${t}] ${x}, rest weight ${rest[t]}`); });
+    w.forEach((x, t) => { if (typeof x !== 'number' || !within(x, rest[t], restM[t % 3])) report('R20', `${where}[${t}] ${x}, rest weight ${rest[t]}`); });
   };
   if (mesh.weights !== undefined) checkRest(mesh.weights, 'mesh.weights');
   else if (form.version === 2) report('R20', 'mesh.weights absent');
@@ -265,7 +269,8 @@ export function meshViolations(g, { mesh, ext, decoder: d, maps }) {
     }
   });
 
-  // Clip weights (R23): section 2's values, within section 10's tolerance, M over the clip.
+  // Clip weights (R23): section 2's values, within section 10's tolerance, M over the clip's
+  // weights of the same axis.
   for (const [ci, clip] of ext.clips.entries()) {
     const sampler = g.json.animations[clip.animation].samplers[clip.sampler];
     sparse(sampler.output, `clips[${ci}] output`);
@@ -273,9 +278,9 @@ export function meshViolations(g, { mesh, ext, decoder: d, maps }) {
     if (!w) continue;
     const expect = [];
     for (let jf = 0; jf < clip.frameCount; jf++) expect.push(...weightsF64(d, form, clip.firstFrame + jf));
-    const M = expect.reduce((m, x) => Math.max(m, Math.abs(x)), 0);
+    const M = axisMagnitudes(expect);
     if (w.length !== expect.length) report('R23', `clips[${ci}]: ${w.length} weights, ${expect.length} expected`);
-    else w.forEach((x, e) => { if (!within(x, expect[e], M)) report('R23', `clips[${ci}] weight ${e}: ${x}, decoded ${expect[e]}`); });
+    else w.forEach((x, e) => { if (!within(x, expect[e], M[e % 3])) report('R23', `clips[${ci}] weight ${e}: ${x}, decoded ${expect[e]}`); });
   }
   return bad;
 }

@@ -1,6 +1,6 @@
 // The conformance corpus (conformance/corpus.json) through GLTFLoader.parse with the plugin:
 // every valid file loads; every damaged file rejects with an Error whose `code` is the rule's
-// (spec section 6), within a time limit, without an unhandled rejection. R1, R2, R22, R23, R29 and
+// (spec section 6), within a time limit, without an unhandled rejection. R1, R2, R22, R23, R29, R31 and
 // the core-glTF cases are the loader's to check only with { validate: true } (spec section 11);
 // where three.js itself rejects a broken file first (FILE_INVALID, GLTF_DATA_INVALID), the test
 // asserts that the load rejects.
@@ -14,7 +14,7 @@ const corpusPath = join( CONFORMANCE, 'corpus.json' );
 const cases = existsSync( corpusPath ) ? JSON.parse( readFileSync( corpusPath, 'utf8' ) ).cases : [];
 // Rules a loader need not check (spec section 11): the plugin checks them with validate only.
 // R28 (the fallback marker, JSON only) is checked always: the plugin reads the marker.
-const VALIDATE_ONLY = new Set( [ 'EXT_NOT_DECLARED', 'EXT_REQUIRED_WITHOUT_FALLBACK', 'MIN_MAX_MISMATCH', 'FALLBACK_MISMATCH', 'DERIVED_BOUNDS_INVALID' ] );
+const VALIDATE_ONLY = new Set( [ 'EXT_NOT_DECLARED', 'EXT_REQUIRED_WITHOUT_FALLBACK', 'MIN_MAX_MISMATCH', 'FALLBACK_MISMATCH', 'DERIVED_BOUNDS_INVALID', 'EXT_UNUSED' ] );
 const CORE = new Set( [ 'FILE_INVALID', 'GLTF_DATA_INVALID' ] );
 const LIMIT_MS = 30000;
 

@@ -36,6 +36,9 @@ export declare const RULE_CODES: Readonly<{
 	STREAM_FEATURES_MISMATCH: 'STREAM_FEATURES_MISMATCH';
 	FALLBACK_BUFFER_INVALID: 'FALLBACK_BUFFER_INVALID';
 	DERIVED_BOUNDS_INVALID: 'DERIVED_BOUNDS_INVALID';
+	DECODED_ACCESSOR_SHARED: 'DECODED_ACCESSOR_SHARED';
+	/** Checked with `validate: true` only (a loader need not check it, spec section 11). */
+	EXT_UNUSED: 'EXT_UNUSED';
 	FILE_INVALID: 'FILE_INVALID';
 	GLTF_DATA_INVALID: 'GLTF_DATA_INVALID';
 	/** The file requires the extension and the plugin was given no (supported) decoder. */

@@ -659,6 +659,7 @@ export class GLTFMorphPCACompression {
 
 		} );
 		const validate = this.options.validate;
+		if ( validate ) R.checkUnused( json, indices.length );
 		if ( indices.length === 0 ) {
 
 			this._complete.resolve();
@@ -725,6 +726,8 @@ export class GLTFMorphPCACompression {
 			if ( validate ) R.checkFallbackDeclared( json, x );
 
 		}
+
+		R.checkDecodedShared( json, exts );
 
 		this.fallbackMarkers = R.checkFallbackMarkers( json, exts );
 
@@ -811,11 +814,13 @@ export class GLTFMorphPCACompression {
 			const array = attribute.array;
 			if ( this.options.validate && this.parser.json.accessors[ clip.output ].bufferView !== undefined ) {
 
-				let magnitude = 0;
-				for ( let i = 0; i < w.length; i ++ ) magnitude = Math.max( magnitude, Math.abs( w[ i ] ) );
+				// Section 10: the magnitude is per axis, over the weights t with t mod 3 = a (3K + 3
+				// is a multiple of 3, so element i drives axis i mod 3).
+				const magnitude = [ 0, 0, 0 ];
+				for ( let i = 0; i < w.length; i ++ ) magnitude[ i % 3 ] = Math.max( magnitude[ i % 3 ], Math.abs( w[ i ] ) );
 				for ( let i = 0; i < w.length; i ++ ) {
 
-					if ( ! ( Math.abs( array[ i ] - w[ i ] ) <= R.tolerance( magnitude ) ) ) {
+					if ( ! ( Math.abs( array[ i ] - w[ i ] ) <= R.tolerance( magnitude[ i % 3 ] ) ) ) {
 
 						const T = 3 * x.K + 3;
 						R.failFallback( clip.output, `clip output accessors[${clip.output}]: frame ${Math.floor( i / T )} weight ${i % T} is ${array[ i ]}, the decoded form is ${w[ i ]}` );

@@ -34,6 +34,8 @@ export const RULE_CODES = Object.freeze( {
 	STREAM_FEATURES_MISMATCH: 'STREAM_FEATURES_MISMATCH', // R27
 	FALLBACK_BUFFER_INVALID: 'FALLBACK_BUFFER_INVALID', // R28
 	DERIVED_BOUNDS_INVALID: 'DERIVED_BOUNDS_INVALID', // R29
+	DECODED_ACCESSOR_SHARED: 'DECODED_ACCESSOR_SHARED', // R30
+	EXT_UNUSED: 'EXT_UNUSED', // R31
 	// Not rules of section 6: the validator's codes for core glTF the checks need.
 	FILE_INVALID: 'FILE_INVALID',
 	GLTF_DATA_INVALID: 'GLTF_DATA_INVALID',
@@ -145,6 +147,8 @@ export function parseExtension( json, meshIndex ) {
 		const pp = `${ptr}/primitives/${i}`;
 		if ( ! isObject( po ) ) bad( pp, 'a primitive entry is not an object' );
 		const out = { vertexMap: po.vertexMap !== undefined ? integer( po, pp, 'vertexMap', 0 ) : - 1 };
+		// Spec 3.3: animatedMin and animatedMax, both or neither (R3).
+		if ( ( po.animatedMin === undefined ) !== ( po.animatedMax === undefined ) ) bad( pp, "'animatedMin' and 'animatedMax' are both present or both absent (spec section 3.3)" );
 		for ( const key of [ 'animatedMin', 'animatedMax' ] ) {
 
 			if ( po[ key ] === undefined ) continue;
@@ -405,9 +409,9 @@ export function checkPrimitives( json, x ) {
 			const acc = accessors[ info.vertexMap ];
 			if ( ! isObject( acc ) ) fail( C.VERTEX_MAP_INVALID, xp + '/vertexMap', `accessors[${info.vertexMap}] does not exist` );
 			if ( acc.type !== 'SCALAR' || ! [ 5121, 5123, 5125 ].includes( acc.componentType ) || acc.normalized === true ||
-				acc.sparse !== undefined || accessorCount( acc ) !== n ) {
+				acc.sparse !== undefined || acc.bufferView === undefined || accessorCount( acc ) !== n ) {
 
-				fail( C.VERTEX_MAP_INVALID, xp + '/vertexMap', `accessors[${info.vertexMap}] is not a SCALAR unsigned integer accessor, not normalized, not sparse, with the POSITION count ${n}` );
+				fail( C.VERTEX_MAP_INVALID, xp + '/vertexMap', `accessors[${info.vertexMap}] is not a SCALAR unsigned integer accessor with a bufferView, not normalized, not sparse, with the POSITION count ${n}` );
 
 			}
 
@@ -539,9 +543,13 @@ export function checkChannelsAndWeights( json, x ) {
 	// file of the earlier form, when present, 3K + 3 zeros.
 	const T = 3 * x.K + 3;
 	const rest = restWeights( x.K, x.form );
-	let magnitude = 0;
-	for ( const v of rest ) magnitude = Math.max( magnitude, Math.abs( v ) );
-	const tol = tolerance( magnitude );
+	// The magnitude per axis (section 10): the rest weights t with t mod 3 = a.
+	const magnitude = [ 0, 0, 0 ];
+	rest.forEach( ( v, t ) => {
+
+		magnitude[ t % 3 ] = Math.max( magnitude[ t % 3 ], Math.abs( v ) );
+
+	} );
 	const check = ( w, p ) => {
 
 		if ( w === undefined ) {
@@ -554,7 +562,7 @@ export function checkChannelsAndWeights( json, x ) {
 		if ( ! Array.isArray( w ) || w.length !== T ) fail( C.DEFAULT_WEIGHTS_INVALID, p, `the weights are not an array of 3K + 3 = ${T} numbers` );
 		for ( let t = 0; t < T; t ++ ) {
 
-			if ( typeof w[ t ] !== 'number' || ! ( Math.abs( w[ t ] - rest[ t ] ) <= tol ) ) {
+			if ( typeof w[ t ] !== 'number' || ! ( Math.abs( w[ t ] - rest[ t ] ) <= tolerance( magnitude[ t % 3 ] ) ) ) {
 
 				fail( C.DEFAULT_WEIGHTS_INVALID, `${p}/${t}`, x.form.legacy
 					? `the weights are not ${T} zeros (3K + 3; a file without decodedForm)`
@@ -595,6 +603,78 @@ export function decodedAccessors( json, x ) {
 	}
 
 	return out;
+
+}
+
+/**
+ * R30: every accessor of the decoded form and every vertexMap accessor of a compressed mesh is
+ * used once in the asset, at its place (the extension supplies or owns its data, section 12).
+ * Called after R9 .. R20 passed, so each of those places is itself valid.
+ */
+export function checkDecodedShared( json, exts ) {
+
+	const uses = new Map();
+	const use = ( a, ptr ) => {
+
+		if ( ! isInt( a ) ) return;
+		if ( ! uses.has( a ) ) uses.set( a, [] );
+		uses.get( a ).push( ptr );
+
+	};
+
+	const useAll = ( o, ptr ) => {
+
+		if ( isObject( o ) ) for ( const [ k, a ] of Object.entries( o ) ) use( a, `${ptr}/${k}` );
+
+	};
+
+	( json.meshes || [] ).forEach( ( mesh, m ) => {
+
+		( mesh?.primitives || [] ).forEach( ( prim, p ) => {
+
+			const pp = `/meshes/${m}/primitives/${p}`;
+			useAll( prim?.attributes, pp + '/attributes' );
+			use( prim?.indices, pp + '/indices' );
+			( prim?.targets || [] ).forEach( ( t, i ) => useAll( t, `${pp}/targets/${i}` ) );
+
+		} );
+		( mesh?.extensions?.[ EXTENSION_NAME ]?.primitives || [] ).forEach( ( po, p ) => use( po?.vertexMap, `/meshes/${m}/extensions/${EXTENSION_NAME}/primitives/${p}/vertexMap` ) );
+
+	} );
+	( json.animations || [] ).forEach( ( anim, a ) => ( anim?.samplers || [] ).forEach( ( s, i ) => {
+
+		use( s?.input, `/animations/${a}/samplers/${i}/input` );
+		use( s?.output, `/animations/${a}/samplers/${i}/output` );
+
+	} ) );
+	( json.skins || [] ).forEach( ( skin, i ) => use( skin?.inverseBindMatrices, `/skins/${i}/inverseBindMatrices` ) );
+	( json.nodes || [] ).forEach( ( node, i ) => useAll( node?.extensions?.EXT_mesh_gpu_instancing?.attributes, `/nodes/${i}/extensions/EXT_mesh_gpu_instancing/attributes` ) );
+	for ( const x of exts ) {
+
+		const owned = decodedAccessors( json, x );
+		for ( const po of x.primitives ) if ( po.vertexMap >= 0 ) owned.push( po.vertexMap );
+		for ( const a of owned ) {
+
+			const u = uses.get( a ) || [];
+			if ( u.length > 1 ) fail( C.DECODED_ACCESSOR_SHARED, `/accessors/${a}`, `accessors[${a}] belongs to the decoded form of mesh ${x.mesh} and is used by ${u.length} places: ${u.join( ', ' )}` );
+
+		}
+
+	}
+
+}
+
+/**
+ * R31 (validate mode; a loader need not check it, spec section 11): the extension is in
+ * extensionsUsed only when a mesh has its extension object (a fallback marker alone does not count).
+ */
+export function checkUnused( json, meshesWithExtension ) {
+
+	if ( meshesWithExtension === 0 && ( json.extensionsUsed || [] ).includes( EXTENSION_NAME ) ) {
+
+		fail( C.EXT_UNUSED, '/extensionsUsed', `${EXTENSION_NAME} is in extensionsUsed, but no mesh has its extension object` );
+
+	}
 
 }
 
