@@ -1195,8 +1195,12 @@ int main(int argc, char** argv) {
                                "index count cannot differ from 3T; only a carrier such as glTF can break it "
                                "(mpk_decoder_create with index_count != 3T)"}});
   unreached.push_back({{"rule", "A.4-2 (code >= range after a decoded bit)"},
-                       {"why", "decode_bit and decode_direct keep code < range once it holds: the only reachable "
-                               "case is code = 0xFFFFFFFF after initialisation (vector A.4-2-initial-code)"}});
+                       {"why", "decode_bit keeps code < range once it holds; decode_direct does whenever range is "
+                               "even at the direct bit (with range = 2r + 1 and code = 2r the bit gives code = range), "
+                               "and no stream with an odd range at a direct bit is known: a decoder written from A.4 met "
+                               "none in 4267 direct bits of 1500 random streams (bytes FF with probability 0.9), and no "
+                               "constructed stream reached the condition (spec/review-2.md P13); the reachable case is "
+                               "code = 0xFFFFFFFF after initialisation (vector A.4-2-initial-code)"}});
   ij["unreachable"] = unreached;
   // The manifests live in a subfolder: a reader of the flat NAME.json files of the valid
   // vectors (conformance/vectors/*.json) meets no other JSON.
