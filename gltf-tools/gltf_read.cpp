@@ -67,14 +67,25 @@ void EvaluateFrame(const AnimatedMesh& mesh, uint32_t frame, std::vector<float>*
     if (frame >= c.first_frame && frame < c.first_frame + c.times.size()) clip = &c;
   if (!clip) return;
   const float* w = clip->weights.data() + size_t(frame - clip->first_frame) * mesh.target_count;
+  // Only the targets with a non-zero weight (glTF 2.0 section 3.7.2.2): a vertex cache has one
+  // per frame (sample.hpp), so summing over all of them made F frames cost F^2 V. Skipping a
+  // term 0 * delta (delta is finite, ReadFloats checks it) adds +-0, which leaves every sum
+  // unchanged except the sign of an exact zero; that one case is summed in full below.
+  std::vector<uint32_t> active;
+  for (uint32_t i = 0; i < mesh.target_count; ++i)
+    if (w[i] != 0.0f) active.push_back(i);
   size_t offset = 0;
   for (const PrimitiveData& p : mesh.primitives) {
     float* dst = out->data() + offset;
     for (size_t j = 0; j < p.base.size(); ++j) {
-      // Accumulate in double: the same value for vertices with equal trajectories (weld.cpp
-      // relies on it) and no order-dependent float rounding.
+      // Accumulate in double, in target order: the same value for vertices with equal
+      // trajectories (weld.cpp relies on it) and no order-dependent float rounding.
       double v = p.base[j];
-      for (uint32_t i = 0; i < mesh.target_count; ++i) v += double(w[i]) * p.delta[i][j];
+      for (uint32_t i : active) v += double(w[i]) * p.delta[i][j];
+      if (v == 0.0 && std::signbit(v)) {
+        v = p.base[j];
+        for (uint32_t i = 0; i < mesh.target_count; ++i) v += double(w[i]) * p.delta[i][j];
+      }
       dst[j] = float(v);
     }
     offset += p.base.size();
