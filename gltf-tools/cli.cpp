@@ -276,6 +276,10 @@ const char* kPackHelp =
     "  --max-error D      smallest stream with max vertex error <= D * bounding-box diagonal\n"
     "  --basis K --step Q fixed basis size and coefficient quantization step (Q = 0: automatic)\n"
     "  --levels N         at most N decimation levels (0: none; default: encoder's choice)\n"
+    "  --max-targets N    at most N morph targets per primitive in the decoded form (3K + 3,\n"
+    "                     spec section 2), for engines with a limit (WebGL2 guarantees 256:\n"
+    "                     K <= 84): the smallest stream that meets the error target with\n"
+    "                     K <= (N - 3) / 3; an error if none does\n"
     "  (default)          the compressed form: extensionsRequired, no fallback data; the\n"
     "                     triangles go into the stream and the vertices are reordered\n"
     "  --fallback         also write the decoded animation in ordinary buffer views, for\n"
@@ -297,6 +301,7 @@ int CmdPack(int argc, char** argv) {
   if (!ParseArgs(argc, argv, 2,
                  {{"--out", true}, {"--frames", true}, {"--fps", true}, {"--target-kg", true},
                   {"--max-error", true}, {"--basis", true}, {"--step", true}, {"--levels", true},
+                  {"--max-targets", true},
                   {"--required", false}, {"--fallback", false}, {"--keep-vertex-order", false},
                   {"--fast-decode", false}, {"--json", false},
                   {"--quiet", false}, {"--jobs", true}, {"--help", false}, {"--legacy-form", false}},
@@ -368,6 +373,23 @@ int CmdPack(int argc, char** argv) {
     // unless asked for.
     po.encoder.max_levels = 0;
   }
+  uint32_t max_targets = 0;
+  if (a.has("--max-targets")) {
+    if (!ParseUint(a.get("--max-targets"), &max_targets) || max_targets < DecodedTargetCount(1))
+      return Usage("pack", "--max-targets needs a count of at least " + std::to_string(DecodedTargetCount(1)) +
+                               " (3K + 3 targets for K >= 1)");
+    // The largest K whose decoded form fits (spec section 2: 3K + 3 targets per primitive).
+    uint32_t k = 1;
+    while (DecodedTargetCount(k + 1) <= max_targets) ++k;
+    if (po.encoder.rate_control == morphpack::EncoderOptions::RateControl::kFixed) {
+      if (DecodedTargetCount(po.encoder.basis_count) > max_targets)
+        return Usage("pack", "--basis " + std::to_string(po.encoder.basis_count) + " needs " +
+                                 std::to_string(DecodedTargetCount(po.encoder.basis_count)) +
+                                 " morph targets, more than --max-targets " + std::to_string(max_targets));
+    } else {
+      po.encoder.max_basis = k;
+    }
+  }
   double fps = 0;
   if (a.has("--fps") && (!ParseDouble(a.get("--fps"), &fps) || fps <= 0 || fps > 10000))
     return Usage("pack", "--fps needs a positive number");
@@ -392,6 +414,10 @@ int CmdPack(int argc, char** argv) {
   }
   PackReport report;
   s = PackDocument(&doc, po, &report);
+  if (!s.ok() && max_targets > 0 && s.code == StatusCode::kUnsupported)
+    s.message += " (--max-targets " + std::to_string(max_targets) + " allows a basis of at most " +
+                 std::to_string(po.encoder.max_basis ? po.encoder.max_basis : po.encoder.basis_count) +
+                 " vectors; a larger error target or cap may be met)";
   if (!s.ok()) return Fail("pack", s);
   for (const std::string& w : doc.warnings) std::fprintf(stderr, "morphpack pack: warning: %s\n", w.c_str());
   for (const std::string& w : report.warnings) std::fprintf(stderr, "morphpack pack: warning: %s\n", w.c_str());

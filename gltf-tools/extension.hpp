@@ -11,6 +11,10 @@ namespace mpgltf {
 
 constexpr const char* kExtensionName = "EXT_morph_pca_compression";
 
+// Morph targets per primitive of the decoded form of a basis of K vectors (spec section 2):
+// three per basis vector (one per axis) and the three mean targets.
+constexpr uint64_t DecodedTargetCount(uint64_t K) { return 3 * K + 3; }
+
 struct ExtClip {
   int animation = -1;
   int sampler = -1;

@@ -277,6 +277,68 @@ TEST_F(GltfTools, FastDecodeWritesAStaticTableStreamWithinTheTarget) {
   EXPECT_NEAR(eu["meshes"][0]["kgError"].get<double>(), ef["meshes"][0]["kgError"].get<double>(), 1e-6);
 }
 
+// --max-targets N (spec section 2: the decoded form has 3K + 3 targets per primitive): the
+// search stays at K <= (N - 3) / 3 and still meets the target; a cap the best stream fits in
+// changes nothing; a cap no stream fits in is an error naming it, with nothing written.
+TEST_F(GltfTools, MaxTargetsCapsTheDecodedTargetCount) {
+  ASSERT_EQ(Tool("sample --shape sheet --frames 40 --resolution 16 -o " + Quote(P("s.glb"))).exit_code, 0);
+  json free = ToolJson("pack --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("free.glb")));
+  const uint32_t k0 = free["meshes"][0]["basisCount"];
+  ASSERT_GE(k0, 2u) << "the sample needs a basis large enough to cap";
+  auto targets = [&](const std::string& file) {
+    return GltfJson(P(file))["meshes"][0]["primitives"][0]["targets"].size();
+  };
+  EXPECT_EQ(targets("free.glb"), 3 * k0 + 3);
+
+  // Capped below the free choice, down to where the target can no longer be met: each cap
+  // either gives K within it (one target of slack: K = floor((N - 3) / 3)), the target met,
+  // 3K + 3 targets, or fails naming the cap and writes nothing.
+  bool capped_ok = false;
+  for (uint32_t k1 = k0 - 1; k1 >= 1; --k1) {
+    const std::string n1 = std::to_string(3 * k1 + 4);
+    const std::string out = "cap" + std::to_string(k1) + ".glb";
+    ToolRun r = Tool("pack --quiet --json --max-targets " + n1 + " " + Quote(P("s.glb")) + " -o " + Quote(P(out)));
+    if (r.exit_code != 0) {
+      EXPECT_EQ(r.exit_code, 1) << r.err;
+      EXPECT_NE(r.err.find("--max-targets " + n1), std::string::npos) << r.err;
+      EXPECT_FALSE(Exists(P(out)));
+      break;
+    }
+    capped_ok = true;
+    json capped = json::parse(r.out);
+    const uint32_t kc = capped["meshes"][0]["basisCount"];
+    EXPECT_LE(kc, k1);
+    EXPECT_EQ(targets(out), 3 * kc + 3);
+    json ec = ToolJson("eval " + Quote(P("s.glb")) + " " + Quote(P(out)));
+    EXPECT_LE(ec["meshes"][0]["kgError"].get<double>(), 0.1428 + 1e-6);
+    ExpectValid(P(out));
+  }
+  EXPECT_TRUE(capped_ok) << "no cap below K = " << k0 << " met the target on the sample";
+
+  // A cap the free choice fits in exactly: the same file, byte for byte.
+  json same = ToolJson("pack --quiet --max-targets " + std::to_string(3 * k0 + 3) + " " + Quote(P("s.glb")) +
+                       " -o " + Quote(P("same.glb")));
+  EXPECT_EQ(same["meshes"][0]["basisCount"], k0);
+  EXPECT_EQ(ReadText(P("same.glb")), ReadText(P("free.glb")));
+
+  // No K <= 1 meets KG 0.001: exit 1, the cap named, no output.
+  ToolRun r = Tool("pack --quiet --max-targets 6 --target-kg 0.001 " + Quote(P("s.glb")) + " -o " + Quote(P("no.glb")));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("--max-targets 6"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(P("no.glb")));
+
+  // Usage errors: fewer than the 6 targets of K = 1, not a number, a fixed basis over the cap.
+  for (const std::string& bad : {std::string("--max-targets 5"), std::string("--max-targets many"),
+                                 std::string("--max-targets -1"), std::string("--basis 3 --max-targets 11")}) {
+    ToolRun u = Tool("pack --quiet " + bad + " " + Quote(P("s.glb")) + " -o " + Quote(P("u.glb")));
+    EXPECT_EQ(u.exit_code, 2) << bad << "\n" << u.err;
+    EXPECT_NE(u.err.find("--max-targets"), std::string::npos) << bad << "\n" << u.err;
+    EXPECT_FALSE(Exists(P("u.glb"))) << bad;
+  }
+  json fixed = ToolJson("pack --quiet --basis 3 --max-targets 12 " + Quote(P("s.glb")) + " -o " + Quote(P("f.glb")));
+  EXPECT_EQ(fixed["meshes"][0]["basisCount"], 3);
+}
+
 TEST_F(GltfTools, UnpackToObjFramesKeepsVertexOrder) {
   ASSERT_EQ(Tool("sample --frames 12 --resolution 10 -o " + Quote(P("s.glb"))).exit_code, 0);
   ASSERT_EQ(Tool("pack --fallback --quiet " + Quote(P("s.glb")) + " -o " + Quote(P("p.glb"))).exit_code, 0);

@@ -31,7 +31,8 @@ struct EncoderOptions {
   // Encoder-side decimation parameters (paper section 4).
   double queue_fraction = 0.8;    // only the best-predicted part of the queue is removed
   double min_angle = 0.05;        // radians: smallest corner angle of a new triangle
-  uint32_t max_basis = 0;         // 0 = automatic upper bound of the search
+  uint32_t max_basis = 0;         // 0 = automatic upper bound of the search; N: K <= N (the
+                                  // searches try K = N itself when they reach it)
 
   // Quantizer tuning (docs/codec-results.md gives the measurements behind the defaults).
   double basis_step_scale = 1.0;  // basis step = scale * step / sqrt(energy of the vector)

@@ -754,6 +754,16 @@ static Status EncodeCore(const DynamicMesh& mesh, const EncoderOptions& options,
       Progress(options, 0.35 + 0.6 * double(K - k_start + 1) / double(kmax - k_start + 1), "rate-distortion search");
       K += stride;
     }
+    // A cap on K from the caller (max_basis: an engine's morph-target limit) may fall between
+    // two strides; a walk that was still improving when it reached the cap tries the cap too.
+    if (options.max_basis != 0 && kmax == options.max_basis && worse < 2 && K - stride < kmax) {
+      Trial t;
+      Coded c;
+      if (solve_step(kmax, &t, &c) && c.bytes < best_coded.bytes) {
+        best = std::move(t);
+        best_coded = std::move(c);
+      }
+    }
     if (!best.valid) {
       return Status::Error(StatusCode::kUnsupported, "no basis size and step meet the requested error");
     }
