@@ -29,6 +29,9 @@ STYLE = {
     "morphpack-stream-levels0": dict(color="#ff7f0e", marker="s", ls="none", mfc="none", label="morphpack stream, --levels 0 (library)"),
     "gltfpack": dict(color="#1f77b4", marker="^", ls="-", label="gltfpack -cc -vp N (whole .glb)"),
     "draco": dict(color="#2ca02c", marker="v", ls="-", label="Draco per frame -qp N -cl 10 (sum of .drc)"),
+    "vat-exr-half": dict(color="#9467bd", marker="P", ls="none", label="VAT, half-float EXR (ZIP, PIZ) + triangles"),
+    "vat-png16": dict(color="#9467bd", marker="X", ls="none", label="VAT, 16-bit PNG + triangles"),
+    "vat-ktx2": dict(color="#9467bd", marker="*", ls="none", label="VAT, 8-bit KTX2 via basisu (UASTC, ETC1S) + triangles"),
 }
 
 
