@@ -139,7 +139,7 @@ def measure(args, name, setting, file_bytes, decoded, tri, V, F, T, extra):
     payload = file_bytes + 12 * T + 24
     rec = {"method": name, "setting": setting, "bytes": payload, "texture_bytes": file_bytes,
            "bpfv": 8.0 * payload / (V * F), "kg": chk["kg"], "max_error": chk["max_error"],
-           "vertices": V, "frames": F, "lossless_check": None}
+           "vertices": V, "frames": F}
     rec.update(extra)
     print(json.dumps(rec), flush=True)
 
