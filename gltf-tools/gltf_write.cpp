@@ -141,6 +141,10 @@ Status PackDocument(Document* doc, const PackOptions& options, PackReport* repor
       for (uint32_t v = 0; v < dm.vertex_count; ++v)
         for (int a = 0; a < 3; ++a) dst[v * 3 + a] = frame[size_t(weld.representative[v]) * 3 + a];
     }
+    // The source displacements are not read again (the frames are in dm): a vertex cache holds
+    // one target per frame, as large as the frames themselves, so they go before the encoder
+    // allocates its own copies.
+    for (PrimitiveData& p : meshes[mi].primitives) std::vector<std::vector<float>>().swap(p.delta);
     morphpack::EncoderOptions eo = options.encoder;
     // The triangles go into the stream (spec 3.2) when the form allows it: required (no
     // fallback needs plain indices), one primitive, no welding, and every attribute of it
