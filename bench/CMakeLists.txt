@@ -2,6 +2,11 @@
 add_executable(codec_bench codec_bench.cpp)
 target_link_libraries(codec_bench PRIVATE morphpack_encoder morphpack_io morphpack_metrics)
 target_compile_options(codec_bench PRIVATE ${MORPHPACK_WARNINGS})
+# The encoder's PCA against a randomized one on long sequences (docs/long-animations.md).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_executable(pca_study pca_study.cpp)
+target_link_libraries(pca_study PRIVATE morphpack_io Eigen3::Eigen)
+target_compile_options(pca_study PRIVATE ${MORPHPACK_WARNINGS})
 add_executable(decode_sections decode_sections.cpp)
 target_link_libraries(decode_sections PRIVATE morphpack_encoder morphpack_io)
 target_compile_options(decode_sections PRIVATE ${MORPHPACK_WARNINGS})
