@@ -554,6 +554,12 @@ void CompactBuffers(tinygltf::Model* m, std::vector<int*> extra_accessors,
     merged.name = m->buffers[0].name;
     merged.extras = m->buffers[0].extras;
   }
+  // Sized once: growing by doubling would hold up to twice the data besides the source
+  // buffers, and a vertex cache's buffers are as large as all its frames.
+  size_t total = 0;
+  for (size_t i = 0; i < m->bufferViews.size(); ++i)
+    if (view_map[i] == 0) total += (m->bufferViews[i].byteLength + 3) / 4 * 4;
+  merged.data.reserve(merged.data.size() + total);
   std::vector<tinygltf::BufferView> views;
   for (size_t i = 0; i < m->bufferViews.size(); ++i) {
     if (view_map[i] != 0) continue;
