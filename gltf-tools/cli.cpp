@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -378,9 +379,9 @@ int CmdPack(int argc, char** argv) {
     if (!ParseUint(a.get("--max-targets"), &max_targets) || max_targets < DecodedTargetCount(1))
       return Usage("pack", "--max-targets needs a count of at least " + std::to_string(DecodedTargetCount(1)) +
                                " (3K + 3 targets for K >= 1)");
-    // The largest K whose decoded form fits (spec section 2: 3K + 3 targets per primitive).
-    uint32_t k = 1;
-    while (DecodedTargetCount(k + 1) <= max_targets) ++k;
+    // The largest K whose decoded form fits (spec section 2: 3K + 3 targets per primitive),
+    // never above 512, the search's own bound when no cap is given (EncoderOptions::max_basis).
+    const uint32_t k = std::min<uint32_t>((max_targets - 3) / 3, 512);
     if (po.encoder.rate_control == morphpack::EncoderOptions::RateControl::kFixed) {
       if (DecodedTargetCount(po.encoder.basis_count) > max_targets)
         return Usage("pack", "--basis " + std::to_string(po.encoder.basis_count) + " needs " +
