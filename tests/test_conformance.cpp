@@ -262,7 +262,7 @@ TEST(ConformanceRules, DracoOnACompressedPrimitiveAndAnAnimationPointerAtItsWeig
     mpvalidate::Report r = validate(j);
     EXPECT_TRUE(r.HasCode("TARGET_LAYOUT_INVALID"));
   }
-  for (const std::string pointer : {"/meshes/" + std::to_string(mesh) + "/weights",
+  for (const std::string& pointer : {"/meshes/" + std::to_string(mesh) + "/weights",
                                     "/nodes/" + std::to_string(node) + "/weights/0"}) {
     json j = base;
     json channel = {{"sampler", 0},
