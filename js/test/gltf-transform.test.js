@@ -202,12 +202,16 @@ test( 'reading every shared packed file and writing it back without the extensio
 
 // Sources for compression: the Khronos samples as they are, and the sequences as the vertex-cache
 // glTF that `pack DIR` builds (helpers/vertex_cache.js), written once as .gltf.
-const RANGES = { chickenCrossing: [ 0, 40 ], 'horse-gallop': [ 0, 24 ], pdance: [ 0, 30 ], pcow: [ 0, 30 ], samba: [ 0, 15 ] };
+// MORPHPACK_WHOLE_SEQUENCES=1 compresses the whole sequences and the Blender re-export too (about
+// half an hour here; run by hand, figures in docs/gltf-transform.md).
+const WHOLE = process.env.MORPHPACK_WHOLE_SEQUENCES === '1';
+const RANGES = WHOLE ? {} : { chickenCrossing: [ 0, 40 ], 'horse-gallop': [ 0, 24 ], pdance: [ 0, 30 ], pcow: [ 0, 30 ], samba: [ 0, 15 ] };
 async function compressionSources() {
 
 	// MorphStressTest-blender-reexport is left out: the same model as MorphStressTest (two
 	// minutes of encoding twice on the CI machine).
 	const out = SAMPLES.map( ( n ) => [ n, sampleSource( n ) ] );
+	if ( WHOLE ) out.push( [ 'MorphStressTest-blender-reexport', join( SHARED, 'gltf', 'MorphStressTest-blender-reexport', 'MorphStressTest.gltf' ) ] );
 	for ( const name of [ 'vellum_drape', 'horse-gallop', 'chickenCrossing', 'pdance', 'pcow', 'samba' ] ) {
 
 		const [ b, e ] = RANGES[ name ] || [ 0, Infinity ];
