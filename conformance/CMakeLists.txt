@@ -1,6 +1,6 @@
 # Conformance: decoder vectors (spec A.13) and the extension validator.
 # The coverage analysis of the vectors replays GROUPING and the coarse traversal with the
-# library's shared code (lib/src/common), as the decoder runs them; JSON through nlohmann_json.
+# library's decoder code, as the decoder runs them; JSON through nlohmann_json.
 find_package(nlohmann_json 3 REQUIRED)
 add_library(morphpack_conformance STATIC vectors.cpp)
 target_include_directories(morphpack_conformance PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

@@ -35,6 +35,9 @@ target_include_directories(morphpack_gltf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${MORPHPACK_TINYGLTF_INCLUDE_DIR} ${MORPHPACK_STB_INCLUDE_DIR})
 target_link_libraries(morphpack_gltf PUBLIC morphpack_encoder morphpack_decoder morphpack_io
   morphpack_metrics)
+# `info` checks the rules of spec section 6 through the validator's library (conformance/), the
+# one place they are written.
+target_link_libraries(morphpack_gltf PRIVATE morphpack_validate)
 if(nlohmann_json_FOUND)
   target_link_libraries(morphpack_gltf PRIVATE nlohmann_json::nlohmann_json)
 endif()

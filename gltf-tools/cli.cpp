@@ -26,6 +26,7 @@
 #include "morphpack/io.hpp"
 #include "morphpack/metrics.hpp"
 #include "sample.hpp"
+#include "validate.hpp"
 
 namespace mpgltf {
 namespace {
@@ -610,6 +611,24 @@ int CmdInfo(int argc, char** argv) {
   }
   if (a.positional.size() != 1) return Usage("info", "needs exactly one file");
   std::string path = a.positional[0];
+  // The rules of spec section 6, by the validator's library (without the Khronos validator, whose
+  // core checks are morphpack-validate's): an error of the extension's rules fails info with
+  // every such message, each with its code, rule and JSON pointer.
+  {
+    mpvalidate::Options vo;
+    vo.khronos = false;
+    vo.max_messages = 50;
+    const mpvalidate::Report report = mpvalidate::ValidateFile(path, vo);
+    int errors = 0;
+    for (const mpvalidate::Message& msg : report.messages) {
+      const mpvalidate::CodeInfo* ci = mpvalidate::FindCode(msg.code);
+      if (msg.severity != mpvalidate::kError || !ci || !*ci->rule) continue;
+      std::fprintf(stderr, "morphpack info: error: %s: %s (%s) at %s: %s\n", path.c_str(), msg.code.c_str(), ci->rule,
+                   msg.pointer.empty() ? "/" : msg.pointer.c_str(), msg.message.c_str());
+      errors++;
+    }
+    if (errors) return kExitFail;
+  }
   Document doc;
   Status s = LoadDocument(path, &doc);
   if (!s.ok()) return Fail("info", s);

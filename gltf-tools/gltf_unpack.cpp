@@ -593,10 +593,17 @@ Status CheckDocumentRules(const Document& doc, const std::vector<std::pair<int, 
       std::memcpy(want.data(), rb.data.data(), want.size() * sizeof(float));
       if (got.size() != want.size())
         return fail("FALLBACK_MISMATCH", names[i] + ": element count differs from the decoded form");
-      double magnitude = 0;
-      for (float w : want) magnitude = std::max(magnitude, double(std::fabs(w)));
+      // Section 10: the magnitude of a position accessor is over all of it; that of a clip's
+      // weights is per axis (target t drives axis t mod 3), so that a nearly flat axis, whose
+      // weights are large, does not widen the tolerance of the others.
+      const bool weights = i >= position_pairs;
+      double axis_magnitude[3] = {0, 0, 0};
+      for (size_t k = 0; k < want.size(); ++k) {
+        double& mg = axis_magnitude[weights ? (k % T) % 3 : 0];
+        mg = std::max(mg, double(std::fabs(want[k])));
+      }
       for (size_t k = 0; k < got.size(); ++k)
-        if (!close(got[k], want[k], exact[i], magnitude))
+        if (!close(got[k], want[k], exact[i], axis_magnitude[weights ? (k % T) % 3 : 0]))
           return fail("FALLBACK_MISMATCH", names[i] + ": value " + std::to_string(k) + " is " +
                                                std::to_string(got[k]) + ", the decoded form has " +
                                                std::to_string(want[k]));

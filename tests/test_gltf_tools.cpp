@@ -148,6 +148,28 @@ TEST_F(GltfTools, EveryCommandHasHelpAndExitsZero) {
   EXPECT_EQ(Tool("pack --fallback --no-such-option x.glb -o y.glb").exit_code, 2);
 }
 
+// info checks the rules of spec section 6 through the validator's library: every valid corpus
+// case passes, every case that breaks a rule fails with that rule's code in the message.
+TEST_F(GltfTools, InfoReportsTheRuleOfEveryCorpusCase) {
+  const json corpus = json::parse(ReadText(kSource + "/conformance/corpus.json"));
+  int rules = 0;
+  for (const json& c : corpus["cases"]) {
+    const std::string file = kSource + "/conformance/" + c["file"].get<std::string>();
+    const std::string rule = c.value("rule", "-");
+    if (!c["valid"].get<bool>()) {
+      if (rule.empty() || rule[0] != 'R') continue;  // unreadable files: the loader's own errors
+      ToolRun r = Tool("info " + Quote(file));
+      EXPECT_EQ(r.exit_code, 1) << file;
+      EXPECT_NE(r.err.find(c["code"].get<std::string>() + " (" + rule + ")"), std::string::npos) << file << "\n" << r.err;
+      rules++;
+    } else {
+      ToolRun r = Tool("info " + Quote(file));
+      EXPECT_EQ(r.exit_code, 0) << file << "\n" << r.err;
+    }
+  }
+  EXPECT_GE(rules, 60) << "too few rule cases found in the corpus";
+}
+
 TEST_F(GltfTools, SamplePackUnpackRoundTripWithinReportedError) {
   ASSERT_EQ(Tool("sample --frames 40 --resolution 16 -o " + Quote(P("s.glb"))).exit_code, 0);
   ExpectValid(P("s.glb"));
