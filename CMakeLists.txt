@@ -81,7 +81,9 @@ foreach(_pc morphpack morphpack-encoder)
   configure_file(cmake/${_pc}.pc.in ${CMAKE_CURRENT_BINARY_DIR}/${_pc}.pc @ONLY)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${_pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endforeach()
-install(PROGRAMS tools/validate.js DESTINATION ${CMAKE_INSTALL_DATADIR}/morphpack)
+# As .cjs: the runner is CommonJS, and a prefix below a package.json with "type": "module"
+# would make node read a .js as an ES module.
+install(PROGRAMS tools/validate.js DESTINATION ${CMAKE_INSTALL_DATADIR}/morphpack RENAME validate.cjs)
 # The validator package itself, when scripts/setup.sh installed it (tools/node is not in git).
 install(DIRECTORY tools/node/node_modules DESTINATION ${CMAKE_INSTALL_DATADIR}/morphpack/node
         OPTIONAL)

@@ -59,12 +59,13 @@ void Note(Report* report, const char* code, int severity, const std::string& tex
 }
 
 // The runner of an installed morphpack-validate: PREFIX/bin/morphpack-validate looks for
-// PREFIX/share/morphpack/validate.js (installed with node/node_modules/gltf-validator beside it).
+// PREFIX/share/morphpack/validate.cjs (installed with node/node_modules/gltf-validator beside it;
+// .cjs so that node reads it as CommonJS whatever package.json is above the prefix).
 std::string InstalledScript() {
   std::error_code ec;
   std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec || exe.empty()) return "";
-  std::filesystem::path script = exe.parent_path().parent_path() / "share" / "morphpack" / "validate.js";
+  std::filesystem::path script = exe.parent_path().parent_path() / "share" / "morphpack" / "validate.cjs";
   return IsFile(script.string()) ? script.string() : "";
 }
 

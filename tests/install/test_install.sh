@@ -11,6 +11,9 @@ build="$(cd "$1" && pwd)"; src="$(cd "$2" && pwd)"
 flags="${3:-}"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 prefix="$work/prefix"
+# A package.json that makes .js files ES modules, above the prefix (as in a project folder): the
+# installed Khronos runner must still run.
+echo '{"type": "module"}' > "$work/package.json"
 vec="$src/conformance/vectors/blob-3-levels"
 fail() { echo "test_install: $*" >&2; exit 1; }
 # Runs a build step quietly, and prints its output when it fails.
