@@ -11,7 +11,7 @@ add_executable(decode_sections decode_sections.cpp)
 target_link_libraries(decode_sections PRIVATE morphpack_encoder morphpack_io)
 target_compile_options(decode_sections PRIVATE ${MORPHPACK_WARNINGS})
 
-# Peer benchmark (issue 5): peer_tool prepares inputs for gltfpack, Draco and zstd, decodes their
+# Peer benchmark: peer_tool prepares inputs for gltfpack, Draco and zstd, decodes their
 # outputs back to frames in the original vertex order and measures them with the project's
 # metrics; bench/run.sh drives it. Needs Draco, meshoptimizer and nlohmann json (scripts/setup.sh).
 find_package(draco QUIET CONFIG)

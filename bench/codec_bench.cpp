@@ -1,5 +1,5 @@
 // codec_bench: the codec on frame sequences, printing bpfv with its breakdown, errors,
-// timings and peak memory (issue 2's table). Not a test: it prints figures.
+// timings and peak memory (the table of docs/codec-results.md). Not a test: it prints figures.
 //
 //   codec_bench [--kg E]... [--frames A:B] [--levels N] [--fixed K:STEP] [--json] SEQUENCE_DIR...
 #include <sys/resource.h>

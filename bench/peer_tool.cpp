@@ -1,5 +1,5 @@
-// peer_tool: the benchmark's helper for comparing morphpack with the tools users have today
-// (issue 5). It prepares inputs for the peers and decodes their outputs back into frames in the
+// peer_tool: the benchmark's helper for comparing morphpack with the tools users have today.
+// It prepares inputs for the peers and decodes their outputs back into frames in the
 // original vertex order, then measures them with morphpack's own CompareSequences. Every
 // measuring command prints one JSON object per line on stdout. Not a test: it prints figures.
 // Measuring commands take --surface (RMS surface distance over every frame) or

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The peer benchmark of issue 5: morphpack against gltfpack -cc, Draco per frame and raw float32
+"""The peer benchmark: morphpack against gltfpack -cc, Draco per frame and raw float32
 + zstd -19 on every sequence of ../shared/data, one run, sequential (bench/run.sh calls this).
 
 For each sequence (frame archives unpacked into a temp dir; glTF files baked at their

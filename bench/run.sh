@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The peer benchmark of issue 5 in one command: morphpack against gltfpack -cc, Draco per frame,
+# The peer benchmark in one command: morphpack against gltfpack -cc, Draco per frame,
 # vertex animation textures (EXR, PNG, KTX2: bench/vat.py) and float32 + zstd -19 on every
 # sequence of ../shared/data, then the plots (docs/bench/) and
 # the results page (docs/benchmark.md).

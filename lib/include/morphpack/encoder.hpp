@@ -77,7 +77,7 @@ struct EncodeStats {
   uint32_t basis_count = 0;
   uint32_t level_count = 0;
   double step = 0.0;
-  double kg_error = 0.0;        // consensus KG (DESIGN-NOTES 4) of the decoded result
+  double kg_error = 0.0;        // consensus KG (spec section 10) of the decoded result
   double max_error = 0.0;       // max vertex error / bbox diagonal
   double bbox_diagonal = 0.0;
   std::vector<uint32_t> level_vertex_counts;  // vertices removed at level 1..n

@@ -1,4 +1,5 @@
-// Error measures between an original and a decoded dynamic mesh (DESIGN-NOTES section 4).
+// Error measures between an original and a decoded dynamic mesh (spec section 10 defines the KG error;
+// the paper's equation (3), after Karni and Gotsman).
 #pragma once
 
 #include "morphpack/types.hpp"

@@ -1,4 +1,4 @@
-// Trajectory PCA (paper section 3; DESIGN-NOTES 2): each vertex is one sample, a 3F vector
+// Trajectory PCA (paper section 3): each vertex is one sample, a 3F vector
 // (x of every frame, then y, then z), centred on the mean trajectory.
 #pragma once
 
