@@ -15,6 +15,23 @@ import { GLTFMorphPCACompression } from 'morphpack/three';
 
 const cases = (await fetchJson('/repo/conformance/corpus.json')).cases.filter((c) => !c.valid);
 
+// Whether a corpus file's JSON lists KHR_draco_mesh_compression in extensionsUsed.
+async function declaresDraco(file) {
+  const bytes = new Uint8Array(await (await fetch(`/repo/conformance/${file}`)).arrayBuffer());
+  let text;
+  if (file.endsWith('.glb')) {
+    const length = new DataView(bytes.buffer).getUint32(12, true);
+    text = new TextDecoder().decode(bytes.subarray(20, 20 + length));
+  } else {
+    text = new TextDecoder().decode(bytes);
+  }
+  try {
+    return (JSON.parse(text).extensionsUsed || []).includes('KHR_draco_mesh_compression');
+  } catch {
+    return false;
+  }
+}
+
 test('the corpus has damaged files', () => {
   assert.ok(cases.length > 0, 'no case with valid: false');
 });
@@ -30,6 +47,12 @@ for (const c of cases) {
     } catch (e) {
       const allowed = [c.code, ...(c.also || [])];
       const fileLevel = c.rule === '-';
+      if (e && e.code === undefined && await declaresDraco(c.file)) {
+        // GLTFLoader refuses a file that declares Draco when it has no DRACOLoader, before any
+        // plugin runs (the plugin's own R14 check is tested in Node, three-corpus.test.js).
+        assert.ok(/DRACOLoader/.test(e.message), `${c.file}: ${e.message}`);
+        return;
+      }
       assert.ok(allowed.includes(e && e.code) || (fileLevel && e && e.code === undefined), `${c.file}: rejected with code ${e && e.code} (${e && e.message}), expected ${allowed.join(' or ')}`);
       assert.ok(typeof e.message === 'string' && e.message.length > 0, 'the error has a message');
       return;
