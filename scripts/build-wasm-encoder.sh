@@ -16,16 +16,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # shellcheck source=scripts/wasm_common.sh
 . scripts/wasm_common.sh
 
-CXX="${MORPHPACK_WASM_CXX:-}"
-if [ -z "$CXX" ]; then
-  for c in clang++-14 clang++; do
-    if command -v "$c" >/dev/null 2>&1; then CXX="$c"; break; fi
-  done
-fi
-if [ -z "$CXX" ]; then
-  echo "build-wasm-encoder: no clang++ found (bash scripts/setup.sh installs clang)" >&2
-  exit 1
-fi
+CXX="$(wasm_find_cxx build-wasm-encoder)"
 EIGEN="${MORPHPACK_EIGEN_INCLUDE:-/usr/include/eigen3}"
 if [ ! -f "$EIGEN/Eigen/Dense" ]; then
   echo "build-wasm-encoder: Eigen not found in $EIGEN (bash scripts/setup.sh installs libeigen3-dev)" >&2

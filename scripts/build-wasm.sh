@@ -14,16 +14,7 @@ root="$PWD"
 # shellcheck source=scripts/wasm_common.sh
 . scripts/wasm_common.sh
 
-CXX="${MORPHPACK_WASM_CXX:-}"
-if [ -z "$CXX" ]; then
-  for c in clang++-14 clang++; do
-    if command -v "$c" >/dev/null 2>&1; then CXX="$c"; break; fi
-  done
-fi
-if [ -z "$CXX" ]; then
-  echo "build-wasm: no clang++ found (bash scripts/setup.sh installs clang)" >&2
-  exit 1
-fi
+CXX="$(wasm_find_cxx build-wasm)"
 
 # The decoder library's sources, read from lib/CMakeLists.txt so the two lists cannot drift.
 mapfile -t sources < <(awk '/add_library\(morphpack_decoder /{on=1; next} on && /\)/{on=0} on {print $1}' lib/CMakeLists.txt)

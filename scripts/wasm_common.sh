@@ -1,6 +1,18 @@
 # Shared by scripts/build-wasm.sh and scripts/build-wasm-encoder.sh (sourced, not run): the
 # steps after linking, the same for both modules.
 
+# wasm_find_cxx NAME: prints the clang++ to use ($MORPHPACK_WASM_CXX, else clang++-14 or
+# clang++), or fails naming what installs it.
+wasm_find_cxx() {
+  local c
+  if [ -n "${MORPHPACK_WASM_CXX:-}" ]; then echo "$MORPHPACK_WASM_CXX"; return 0; fi
+  for c in clang++-14 clang++; do
+    if command -v "$c" >/dev/null 2>&1; then echo "$c"; return 0; fi
+  done
+  echo "$1: no clang++ found (bash scripts/setup.sh installs clang)" >&2
+  return 1
+}
+
 # wasm_optimise NAME RAW OUT: wasm-opt -O2 RAW into OUT, or a copy when binaryen is missing.
 wasm_optimise() {
   if command -v wasm-opt >/dev/null 2>&1; then
